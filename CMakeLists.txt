@@ -1,0 +1,75 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+project(burden VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 CFD-DEM of dense moving beds")
+
+# Top-level builds get the extras on by default; add_subdirectory() consumers get only the target.
+set(_burden_top OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(_burden_top ON)
+endif()
+option(BURDEN_BUILD_TESTS "Build the Catch2 test suite" ${_burden_top})
+option(BURDEN_BUILD_EXAMPLES "Build the example drivers" ${_burden_top})
+option(BURDEN_BUILD_BENCH "Build the Google Benchmark programs" ${_burden_top})
+option(BURDEN_OPENMP "Provide burden::openmp (threaded force loops)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND _burden_top)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+include(GNUInstallDirs)
+add_library(burden INTERFACE)
+add_library(burden::burden ALIAS burden)
+target_include_directories(burden INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(burden INTERFACE cxx_std_20)
+target_link_libraries(burden INTERFACE Eigen3::Eigen)
+
+# Threaded force loops: a separate target so a serial user pulls in no OpenMP.
+if(BURDEN_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+  if(OpenMP_CXX_FOUND)
+    add_library(burden_openmp INTERFACE)
+    add_library(burden::openmp ALIAS burden_openmp)
+    set_target_properties(burden_openmp PROPERTIES EXPORT_NAME openmp)
+    target_link_libraries(burden_openmp INTERFACE burden OpenMP::OpenMP_CXX)
+    target_compile_definitions(burden_openmp INTERFACE BURDEN_WITH_OPENMP=1)
+  endif()
+endif()
+
+# Warnings for our own targets only (never pushed onto consumers).
+add_library(burden_warnings INTERFACE)
+target_compile_options(burden_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+
+if(BURDEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BURDEN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(BURDEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- install / package config ----
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/burden DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(_burden_targets burden)
+if(TARGET burden_openmp)
+  list(APPEND _burden_targets burden_openmp)
+endif()
+install(TARGETS ${_burden_targets} EXPORT burdenTargets)
+install(EXPORT burdenTargets NAMESPACE burden:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)
+configure_package_config_file(cmake/burdenConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/burdenConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/burdenConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/burdenConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/burdenConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)

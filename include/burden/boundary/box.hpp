@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// burden: the simulation domain, an axis-aligned box, periodic or bounded along each axis. SI units (m).
+#pragma once
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "../core/error.hpp"
+#include "../core/vec3.hpp"
+
+namespace burden {
+
+/// The domain. Along a periodic axis positions wrap and pairs see their nearest image; along a
+/// bounded axis the box only sizes the neighbour grid: walls keep particles in, and a particle
+/// that leaves the box is still found by its neighbours (edge cells take all that lie beyond).
+struct Box {
+  Vec3 lo{0, 0, 0};
+  Vec3 hi{1, 1, 1};
+  std::array<bool, 3> periodic{false, false, false};
+
+  double length(int k) const { return hi[k] - lo[k]; }
+  void validate() const {
+    static const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      require(std::string("box.lo.") + axis[k], lo[k], Range::finite(), "m");
+      require(std::string("box.hi.") + axis[k], hi[k], Range::open(lo[k], INFINITY), "m");
+    }
+  }
+  /// Nearest-image separation b - a.
+  Vec3 separation(const Vec3& a, const Vec3& b) const noexcept {
+    Vec3 d = b - a;
+    for (int k = 0; k < 3; ++k)
+      if (periodic[k]) {
+        const double L = hi[k] - lo[k];
+        d[k] -= L * std::nearbyint(d[k] / L);
+      }
+    return d;
+  }
+  /// Bring a position back into [lo, hi) along periodic axes.
+  Vec3 wrap(Vec3 p) const noexcept {
+    for (int k = 0; k < 3; ++k)
+      if (periodic[k]) {
+        const double L = hi[k] - lo[k];
+        p[k] -= L * std::floor((p[k] - lo[k]) / L);
+        if (p[k] >= hi[k]) p[k] = lo[k];  // round-off at the upper face
+      }
+    return p;
+  }
+  bool inside(const Vec3& p) const noexcept {
+    for (int k = 0; k < 3; ++k)
+      if (!periodic[k] && (p[k] < lo[k] || p[k] > hi[k])) return false;
+    return true;
+  }
+};
+
+}  // namespace burden

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: MIT
+// burden: composing a contact law from its four slots, in a fixed order: normal first (the others
+// need the normal force), then tangential, rolling and cohesion. Each slot defaults to "none",
+// which compiles to nothing; the composed history is the join of the slots' histories.
+#pragma once
+#include <concepts>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+#include "cohesion.hpp"
+#include "geometry.hpp"
+#include "normal.hpp"
+#include "rolling.hpp"
+#include "tangential.hpp"
+
+namespace burden::contact {
+
+template <class L>
+concept NormalLaw = std::copy_constructible<L> && requires(const L law, const MaterialPair& mp,
+                                                           const typename L::Pair& p, const Geometry& g) {
+  { L::name } -> std::convertible_to<std::string_view>;
+  { law.pair(mp) } -> std::same_as<typename L::Pair>;
+  { law(p, g) } -> std::same_as<NormalForce>;
+  { law.contact_time(p, 1.0, 1.0, 1.0) } -> std::convertible_to<double>;
+  { law.max_stable_dt(p, 1.0, 1.0, 1.0) } -> std::convertible_to<double>;
+};
+
+/// Tangential and rolling laws share a shape: they read the normal force and own a history.
+template <class L>
+concept TangentialLaw = std::copy_constructible<L> &&
+    requires(const L law, const MaterialPair& mp, const typename L::Pair& p, const Geometry& g,
+             const NormalForce& nf, typename L::History& h) {
+  { L::name } -> std::convertible_to<std::string_view>;
+  { law.pair(mp) } -> std::same_as<typename L::Pair>;
+  { law(p, g, nf, h) } -> std::same_as<Vec3>;
+};
+template <class L>
+concept RollingLaw = TangentialLaw<L>;
+
+template <class L>
+concept CohesionLaw = std::copy_constructible<L> && requires(const L law, const MaterialPair& mp,
+                                                             const typename L::Pair& p, const Geometry& g,
+                                                             const NormalForce& nf) {
+  { L::name } -> std::convertible_to<std::string_view>;
+  { law.pair(mp) } -> std::same_as<typename L::Pair>;
+  { law(p, g, nf) } -> std::convertible_to<double>;
+};
+
+/// The per-contact history of a composed law: the tangential and rolling slots' histories side by
+/// side. Empty slots take no room ([[no_unique_address]]); a law with no history at all stores
+/// nothing per contact (Law::has_history is false and the pair list keeps no history array).
+template <class T, class R>
+struct JoinedHistory {
+  [[no_unique_address]] T tangential{};
+  [[no_unique_address]] R rolling{};
+};
+
+/// A composed contact law. Value type: holds the laws' own parameters (a linear stiffness, a
+/// tangential damping...). Material-dependent parameters are mixed once per material pair by
+/// pair() and looked up per contact.
+template <NormalLaw N, TangentialLaw T = NoTangential, RollingLaw R = NoRolling, CohesionLaw C = NoCohesion>
+struct Law {
+  using normal_type = N;
+  using tangential_type = T;
+  using rolling_type = R;
+  using cohesion_type = C;
+  using History = JoinedHistory<typename T::History, typename R::History>;
+  static constexpr bool has_history =
+      !(std::is_empty_v<typename T::History> && std::is_empty_v<typename R::History>);
+
+  [[no_unique_address]] N normal{};
+  [[no_unique_address]] T tangential{};
+  [[no_unique_address]] R rolling{};
+  [[no_unique_address]] C cohesion{};
+
+  struct Pair {
+    typename N::Pair n;
+    [[no_unique_address]] typename T::Pair t;
+    [[no_unique_address]] typename R::Pair r;
+    [[no_unique_address]] typename C::Pair c;
+  };
+
+  Pair pair(const MaterialPair& m) const { return {normal.pair(m), tangential.pair(m), rolling.pair(m), cohesion.pair(m)}; }
+
+  /// Force and torques on i for one contact; h is updated in place.
+  Result operator()(const Pair& p, const Geometry& g, History& h) const noexcept {
+    const NormalForce nf = normal(p.n, g);
+    const double fn = nf.total - cohesion(p.c, g, nf);
+    const Vec3 ft = tangential(p.t, g, nf, h.tangential);
+    const Vec3 tr = rolling(p.r, g, nf, h.rolling);
+    return {ft - fn * g.n, ft, tr};
+  }
+
+  /// "hertz_damped+thesis_tangential+constant_rolling+no_cohesion"
+  static std::string name() {
+    return std::string(N::name) + "+" + std::string(T::name) + "+" + std::string(R::name) + "+" + std::string(C::name);
+  }
+};
+
+template <class L>
+concept ContactLaw = requires { typename L::Pair; typename L::History; L::has_history; } &&
+    requires(const L law, const typename L::Pair& p, const Geometry& g, typename L::History& h) {
+  { law(p, g, h) } -> std::same_as<Result>;
+};
+
+/// The thesis's law: damped Hertz, the Table 3.1 tangential law, constant rolling torque.
+using ThesisLaw = Law<HertzDamped, ThesisTangential, ConstantRolling, NoCohesion>;
+
+}  // namespace burden::contact

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// burden: tangential contact laws (second slot of contact::Law). SI units.
+// Convention: history `disp` is the accumulated tangential displacement of j relative to i at
+// the contact point; the tangential force on i points along it (friction drags i with j).
+#pragma once
+#include <cmath>
+#include <numbers>
+#include <string_view>
+
+#include "../core/material.hpp"
+#include "../core/vec3.hpp"
+#include "geometry.hpp"
+#include "restitution.hpp"
+
+namespace burden::contact {
+
+struct NoHistory {};
+
+/// Tangential displacement history kept for each contact (24 bytes).
+struct TangentialHistory {
+  Vec3 disp;
+};
+
+namespace detail {
+/// Add this step's slip and turn the stored displacement into the current tangent plane,
+/// keeping its length (the contact plane rotates as the pair rolls over each other).
+inline Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
+  const double len2 = norm2(d);
+  d -= dot(d, g.n) * g.n;
+  const double proj2 = norm2(d);
+  if (proj2 > 0.0 && proj2 != len2) d *= std::sqrt(len2 / proj2);
+  return d + g.dt * g.v_t;
+}
+}  // namespace detail
+
+/// No tangential force (frictionless contacts).
+struct NoTangential {
+  static constexpr std::string_view name = "frictionless";
+  using History = NoHistory;
+  struct Pair {};
+  Pair pair(const MaterialPair&) const { return {}; }
+  Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
+};
+
+/// The thesis's tangential law (Table 3.1; Zhu et al. 2007, after Mindlin & Deresiewicz):
+///   f_et = mu_s |f_en| (1 - (1 - s/s_max)^1.5) t,   s_max = mu_s d_n (2 - nu) / (2 (1 - nu)),
+///   f_dt = c_t sqrt(6 mu_s m_ij |f_en| sqrt(1 - s/s_max) / s_max) v_t,
+/// and pure Coulomb sliding mu_s |f_en| once s >= s_max (s stays clamped there). Tangential
+/// damping c_t is not given by the thesis: by default it equals the normal c_n of the pair's e.
+/// The sum of spring and dashpot is capped at mu_s |f_en| as well.
+struct ThesisTangential {
+  static constexpr std::string_view name = "thesis_tangential";
+  using History = TangentialHistory;
+  double damping = -1.0;  ///< c_t; negative means "same as the normal law's c_n"
+
+  struct Pair {
+    double mu;       ///< mu_s
+    double s_ratio;  ///< (2 - nu) / (2 (1 - nu))
+    double c_t;
+  };
+  Pair pair(const MaterialPair& m) const {
+    return {m.friction, (2.0 - m.poisson) / (2.0 * (1.0 - m.poisson)),
+            damping >= 0 ? damping : hertz_damping_from_restitution(m.restitution)};
+  }
+  Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+    const double s_max = p.mu * g.overlap * p.s_ratio;
+    Vec3 d = detail::advance_displacement(h.disp, g);
+    const double s = norm(d);
+    const double f_max = p.mu * nf.elastic;
+    if (s_max <= 0.0 || s == 0.0) {
+      h.disp = d;
+      return {};
+    }
+    const Vec3 t = (1.0 / s) * d;
+    if (s >= s_max) {  // gross sliding: Coulomb, displacement held at the limit
+      h.disp = s_max * t;
+      return f_max * t;
+    }
+    h.disp = d;
+    const double r = 1.0 - s / s_max;
+    const double f_el = f_max * (1.0 - r * std::sqrt(r));
+    const double c = p.c_t * std::sqrt(6.0 * p.mu * g.m_eff * nf.elastic * std::sqrt(r) / s_max);
+    Vec3 f = f_el * t + c * g.v_t;
+    const double fn2 = norm2(f);
+    if (fn2 > f_max * f_max) f *= f_max / std::sqrt(fn2);
+    return f;
+  }
+};
+
+/// Linear-history Mindlin law (Mindlin 1949; as in LAMMPS `tangential mindlin` and EDEM's
+/// Hertz-Mindlin): k_t = 8 G* a, a = sqrt(R* d_n); f = k_t s + gamma_t v_t with
+/// gamma_t = 2 sqrt(5/6) beta sqrt(k_t m_ij), beta = -ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992
+/// form), capped at mu_s |f_n| (total normal force), the spring rescaled to match (LAMMPS does the same).
+struct MindlinTangential {
+  static constexpr std::string_view name = "mindlin";
+  using History = TangentialHistory;
+
+  struct Pair {
+    double G_star, mu, beta;
+  };
+  Pair pair(const MaterialPair& m) const {
+    const double l = std::log(m.restitution);
+    return {m.G_star, m.friction, l == 0.0 ? 0.0 : -l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi)};
+  }
+  Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+    const double k_t = 8.0 * p.G_star * nf.contact_radius;
+    const double gamma = 2.0 * 0.9128709291752769 * p.beta * std::sqrt(k_t * g.m_eff);  // 2 sqrt(5/6)
+    Vec3 d = detail::advance_displacement(h.disp, g);
+    Vec3 f = k_t * d + gamma * g.v_t;
+    const double f_max = p.mu * nf.total;
+    const double f2 = norm2(f);
+    if (f2 > f_max * f_max) {
+      f *= (f2 > 0 ? f_max / std::sqrt(f2) : 0.0);
+      d = k_t > 0 ? (1.0 / k_t) * (f - gamma * g.v_t) : Vec3{};
+    }
+    h.disp = d;
+    return f;
+  }
+};
+
+}  // namespace burden::contact

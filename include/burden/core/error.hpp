@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// burden: errors. Bad input throws ParameterError naming the parameter and its allowed range;
+// a run whose state goes non-finite throws NonFiniteError naming the step and the particle.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace burden {
+
+/// An input outside its allowed range. what() reads
+/// "parameter 'material[0].density' = -1 is out of range; allowed: (0, inf)".
+class ParameterError : public std::invalid_argument {
+ public:
+  ParameterError(std::string parameter, const std::string& message)
+      : std::invalid_argument(message), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const noexcept { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+/// The time step is larger than the integrator can take stably.
+class UnstableTimeStepError : public ParameterError {
+ public:
+  UnstableTimeStepError(double dt, double largest_stable, const std::string& detail)
+      : ParameterError("dt", make(dt, largest_stable, detail)), largest_stable_(largest_stable) {}
+  double largest_stable_dt() const noexcept { return largest_stable_; }
+
+ private:
+  static std::string make(double dt, double lim, const std::string& detail) {
+    std::ostringstream s;
+    s << "parameter 'dt' = " << dt << " s is unstable; the largest stable dt is " << lim << " s ("
+      << detail << ")";
+    return s.str();
+  }
+  double largest_stable_;
+};
+
+/// The state went non-finite (NaN or inf) during a run. The solver has rolled back to the last
+/// good state it kept; step() and particle_id() say where it broke.
+class NonFiniteError : public std::runtime_error {
+ public:
+  NonFiniteError(std::uint64_t step, std::uint64_t particle_id, std::string field,
+                 std::uint64_t restored_step)
+      : std::runtime_error(make(step, particle_id, field, restored_step)),
+        step_(step), particle_id_(particle_id), field_(std::move(field)), restored_step_(restored_step) {}
+  std::uint64_t step() const noexcept { return step_; }
+  std::uint64_t particle_id() const noexcept { return particle_id_; }
+  const std::string& field() const noexcept { return field_; }
+  std::uint64_t restored_step() const noexcept { return restored_step_; }
+
+ private:
+  static std::string make(std::uint64_t st, std::uint64_t id, const std::string& f, std::uint64_t r) {
+    std::ostringstream s;
+    s << "state went non-finite at step " << st << ": particle id " << id << ", field '" << f
+      << "'; the solver was restored to the last good state (step " << r << ")";
+    return s.str();
+  }
+  std::uint64_t step_, particle_id_;
+  std::string field_;
+  std::uint64_t restored_step_;
+};
+
+/// An interval of allowed values, open or closed at each end, for messages and checks.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = true, hi_open = true;
+
+  bool contains(double v) const noexcept {
+    if (!std::isfinite(v)) return false;  // NaN and inf are never allowed
+    const bool lo_ok = lo_open ? v > lo : v >= lo;
+    const bool hi_ok = hi_open ? v < hi : v <= hi;
+    return lo_ok && hi_ok;
+  }
+  std::string str() const {
+    std::ostringstream s;
+    s << (lo_open ? '(' : '[') << lo << ", " << hi << (hi_open ? ')' : ']');
+    return s.str();
+  }
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, true}; }
+  static Range open(double a, double b) { return {a, b, true, true}; }
+  static Range left_open(double a, double b) { return {a, b, true, false}; }
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+  static Range finite() { return {}; }
+};
+
+/// Throw ParameterError unless value lies in range.
+inline void require(std::string_view parameter, double value, const Range& range,
+                    std::string_view unit = "") {
+  if (range.contains(value)) return;
+  std::ostringstream s;
+  s << "parameter '" << parameter << "' = " << value;
+  if (!unit.empty()) s << ' ' << unit;
+  s << " is out of range; allowed: " << range.str();
+  if (!unit.empty()) s << ' ' << unit;
+  throw ParameterError(std::string(parameter), s.str());
+}
+
+}  // namespace burden

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// burden: what a model is. A model is a plain struct naming its policy types:
+//
+//   struct SlotDem { using contact = contact::ThesisLaw; };
+//
+// Slots a model leaves out default to their null policy, which adds no field and no loop. The
+// particle fields are the union of what the chosen policies declare.
+#pragma once
+#include "contact/law.hpp"
+#include "core/particles.hpp"
+#include "core/type_list.hpp"
+
+namespace burden {
+
+namespace heat {
+/// No heat transfer: no temperature field, no thermal loop.
+struct None {};
+}  // namespace heat
+namespace drag {
+/// No gas-particle drag: no fluid force field, no coupling loop.
+struct None {};
+}  // namespace drag
+
+namespace detail {
+template <class M> struct heat_of { using type = heat::None; };
+template <class M> requires requires { typename M::heat; } struct heat_of<M> { using type = typename M::heat; };
+template <class M> struct drag_of { using type = drag::None; };
+template <class M> requires requires { typename M::drag; } struct drag_of<M> { using type = typename M::drag; };
+template <class M> struct extra_of { using type = type_list<>; };
+template <class M> requires requires { typename M::extra_fields; } struct extra_of<M> { using type = typename M::extra_fields; };
+}  // namespace detail
+
+/// The resolved policies of a model.
+template <class M>
+struct ModelTraits {
+  using contact = typename M::contact;
+  static_assert(::burden::contact::ContactLaw<contact>,
+                "Model::contact must be a contact law, e.g. contact::Law<contact::HertzDamped>");
+  using heat = typename detail::heat_of<M>::type;
+  using drag = typename detail::drag_of<M>::type;
+  using fields = join_t<fields_of_t<contact>, fields_of_t<heat>, fields_of_t<drag>, typename detail::extra_of<M>::type>;
+  using particles = Particles<fields>;
+  static constexpr bool has_heat = !std::is_same_v<heat, heat::None>;
+  static constexpr bool has_gas = !std::is_same_v<drag, drag::None>;
+};
+
+}  // namespace burden

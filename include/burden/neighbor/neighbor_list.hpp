@@ -1,0 +1,168 @@
+// SPDX-License-Identifier: MIT
+// burden: Verlet neighbour lists (particle pairs and particle-wall pairs) with contact history.
+// Lists hold every pair closer than the sum of radii plus a skin; they are rebuilt only when some
+// particle has moved more than half the skin. History is keyed by the particles' permanent ids, so
+// it survives rebuilds, sorting, insertion and removal. SI units (m).
+#pragma once
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "../boundary/box.hpp"
+#include "../boundary/walls.hpp"
+#include "cell_grid.hpp"
+
+namespace burden {
+
+/// Storage for a per-contact history that may be empty: an empty History stores nothing.
+template <class History, bool Stored = !std::is_empty_v<History>>
+struct HistoryArray {
+  std::vector<History> data;
+  History& operator[](std::size_t k) noexcept { return data[k]; }
+  void assign(std::size_t n) { data.assign(n, History{}); }
+  static constexpr bool stored = true;
+};
+template <class History>
+struct HistoryArray<History, false> {
+  History dummy{};
+  History& operator[](std::size_t) noexcept { return dummy; }
+  void assign(std::size_t) {}
+  static constexpr bool stored = false;
+};
+
+template <class History>
+inline bool is_zero(const History& h) noexcept {
+  if constexpr (std::is_empty_v<History>) {
+    return true;
+  } else {
+    static_assert(std::is_trivially_copyable_v<History>);
+    History z{};
+    return std::memcmp(&h, &z, sizeof(History)) == 0;
+  }
+}
+
+template <class History>
+class NeighborList {
+ public:
+  static constexpr bool has_history = !std::is_empty_v<History>;
+
+  // Particle pairs, half list in CSR form: partners of i are partner[offset[i] .. offset[i+1]).
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> partner;
+  HistoryArray<History> history;
+  // Particle-wall pairs, sorted by particle.
+  std::vector<std::uint32_t> wall_particle;
+  std::vector<std::uint32_t> wall_index;
+  HistoryArray<History> wall_history;
+
+  std::size_t pair_count() const noexcept { return partner.size(); }
+  std::size_t wall_pair_count() const noexcept { return wall_particle.size(); }
+  std::uint64_t builds() const noexcept { return builds_; }
+
+  /// True when the largest displacement since the last build could let a pair come into contact
+  /// unseen: 2 max|x - x_build| > skin.
+  bool needs_rebuild(const Box& box, const std::vector<Vec3>& x, double skin) const noexcept {
+    if (x.size() != x_build_.size()) return true;
+    const double lim = 0.25 * skin * skin;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (norm2(box.separation(x_build_[i], x[i])) > lim) return true;
+    return false;
+  }
+
+  /// Rebuild from scratch, carrying over the history of every pair still listed.
+  /// `id` are permanent particle ids (history keys).
+  void build(const Box& box, const Walls& walls, const std::vector<Vec3>& x,
+             const std::vector<double>& radius, const std::vector<double>& inv_mass,
+             const std::vector<std::uint64_t>& id, const CellGrid& grid, double skin) {
+    std::vector<std::pair<Key, History>> old_pairs, old_walls;
+    if constexpr (has_history) {
+      collect(old_pairs, old_walls, id);
+    }
+    const std::size_t n = x.size();
+    offset.assign(n + 1, 0);
+    partner.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = x[i];
+      const double ri = radius[i] + skin;
+      const bool frozen_i = inv_mass[i] == 0.0;
+      grid.for_each_near(grid.coord(xi), [&](std::uint32_t j) {
+        if (j <= i) return;
+        if (frozen_i && inv_mass[j] == 0.0) return;  // two frozen particles never interact
+        const double cut = ri + radius[j];
+        if (norm2(box.separation(xi, x[j])) < cut * cut) partner.push_back(j);
+      });
+      // deterministic, cache-friendlier order of partners
+      std::sort(partner.begin() + offset[i], partner.end());
+      offset[i + 1] = static_cast<std::uint32_t>(partner.size());
+    }
+    wall_particle.clear();
+    wall_index.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (inv_mass[i] == 0.0) continue;
+      for (std::size_t k = 0; k < walls.count(); ++k)
+        if (walls.hit(k, x[i]).distance < radius[i] + skin) {
+          wall_particle.push_back(static_cast<std::uint32_t>(i));
+          wall_index.push_back(static_cast<std::uint32_t>(k));
+        }
+    }
+    history.assign(partner.size());
+    wall_history.assign(wall_particle.size());
+    if constexpr (has_history) {
+      restore(old_pairs, old_walls, id);
+    }
+    x_build_ = x;
+    ++builds_;
+  }
+
+  /// Number of history entries carried over by the last build (for tests and diagnostics).
+  std::size_t carried_over() const noexcept { return carried_; }
+
+ private:
+  using Key = std::pair<std::uint64_t, std::uint64_t>;
+
+  void collect(std::vector<std::pair<Key, History>>& pairs, std::vector<std::pair<Key, History>>& wl,
+               const std::vector<std::uint64_t>& id) {
+    // The old list refers to the slots as they were at the last build, whose ids slot_id_ kept:
+    // particles may have been sorted, added or removed since.
+    (void)id;
+    const std::size_t n = std::min(offset.empty() ? 0 : offset.size() - 1, slot_id_.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k)
+        if (!is_zero(history[k])) pairs.push_back({key(slot_id_[i], slot_id_[partner[k]]), history[k]});
+    for (std::size_t k = 0; k < wall_particle.size(); ++k)
+      if (!is_zero(wall_history[k])) wl.push_back({Key{slot_id_[wall_particle[k]], wall_index[k]}, wall_history[k]});
+    std::sort(pairs.begin(), pairs.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    std::sort(wl.begin(), wl.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  }
+
+  void restore(const std::vector<std::pair<Key, History>>& pairs, const std::vector<std::pair<Key, History>>& wl,
+               const std::vector<std::uint64_t>& id) {
+    carried_ = 0;
+    auto find = [](const auto& v, const Key& k) -> const History* {
+      auto it = std::lower_bound(v.begin(), v.end(), k, [](const auto& e, const Key& kk) { return e.first < kk; });
+      return it != v.end() && it->first == k ? &it->second : nullptr;
+    };
+    if (!pairs.empty()) {
+      const std::size_t n = offset.size() - 1;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k)
+          if (const History* h = find(pairs, key(id[i], id[partner[k]]))) { history[k] = *h; ++carried_; }
+    }
+    if (!wl.empty())
+      for (std::size_t k = 0; k < wall_particle.size(); ++k)
+        if (const History* h = find(wl, Key{id[wall_particle[k]], wall_index[k]})) { wall_history[k] = *h; ++carried_; }
+    slot_id_ = id;
+  }
+
+  static Key key(std::uint64_t a, std::uint64_t b) noexcept { return a < b ? Key{a, b} : Key{b, a}; }
+
+  std::vector<Vec3> x_build_;
+  std::vector<std::uint64_t> slot_id_;  // ids of the slots as they were at the last build
+  std::uint64_t builds_ = 0;
+  std::size_t carried_ = 0;
+};
+
+}  // namespace burden

@@ -1,0 +1,588 @@
+// SPDX-License-Identifier: MIT
+// burden: Solver<Model>, the DEM step. SI units throughout (m, s, kg, N, rad).
+//
+// One step (velocity Verlet, DESIGN.md "data flow"):
+//   1. half kick of v and w with the forces of the last step, then drift of x;
+//   2. neighbour lists rebuilt only when some particle moved more than half the skin
+//      (positions wrapped, particles sorted by cell now and then; history survives both);
+//   3. contact forces and torques, each pair once (Newton's third law exactly), then walls;
+//   4. second half kick; a non-finite state stops the run and restores the last good state.
+#pragma once
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#if defined(BURDEN_WITH_OPENMP) && defined(_OPENMP)
+#include <omp.h>
+#define BURDEN_OMP 1
+#else
+#define BURDEN_OMP 0
+#endif
+
+#include "boundary/box.hpp"
+#include "boundary/walls.hpp"
+#include "contact/law.hpp"
+#include "core/error.hpp"
+#include "core/material.hpp"
+#include "core/timestep.hpp"
+#include "model.hpp"
+#include "neighbor/cell_grid.hpp"
+#include "neighbor/neighbor_list.hpp"
+
+namespace burden {
+
+/// Scene-wide settings of a solver.
+struct Settings {
+  Box box;                          ///< domain; periodic axes wrap
+  Vec3 gravity{0.0, -9.81, 0.0};    ///< m/s^2
+  double dt = 1.0e-5;               ///< s
+  double skin = -1.0;               ///< Verlet skin, m; negative: 0.1 x the largest diameter
+  double design_impact_speed = 5.0; ///< m/s, the fastest impact the dt check must survive
+  bool check_time_step = true;      ///< refuse an unstable dt (ParameterError), warn above the fractions
+  double max_initial_overlap = 0.05;///< initial overlaps above this fraction of the smaller radius are refused
+  int sort_every = 20;              ///< sort particles by cell every this many list builds (0: never)
+  std::uint64_t keep_state_every = 1000;  ///< steps between copies of the last good state (0: never)
+  int threads = 0;                  ///< OpenMP threads (0: all); ignored without burden::openmp
+
+  void validate() const {
+    box.validate();
+    require("gravity", norm(gravity), Range::non_negative(), "m/s^2");
+    require("dt", dt, Range::positive(), "s");
+    if (skin >= 0.0 || !std::isnan(skin)) {
+      if (skin >= 0.0) require("skin", skin, Range::positive(), "m");
+    }
+    require("design_impact_speed", design_impact_speed, Range::positive(), "m/s");
+    require("max_initial_overlap", max_initial_overlap, Range::closed(0.0, 1.0));
+    require("sort_every", sort_every, Range::closed(0, 1e9));
+    require("threads", threads, Range::closed(0, 4096));
+  }
+};
+
+/// What add_particle takes.
+struct ParticleSpec {
+  Vec3 x;                       ///< m
+  double radius = 0.03;         ///< m
+  std::uint32_t material = 0;
+  Vec3 v{};                     ///< m/s
+  Vec3 w{};                     ///< rad/s
+  bool frozen = false;          ///< a frozen particle never moves (infinite mass in contacts)
+};
+
+/// Per-step statistics of the contact loop.
+struct ContactStats {
+  std::size_t contacts = 0;        ///< particle-particle contacts
+  std::size_t wall_contacts = 0;
+  double max_overlap_ratio = 0.0;  ///< max overlap / (R_i + R_j) (walls: overlap / 2 R_i)
+};
+
+template <class Model>
+class Solver {
+ public:
+  using traits = ModelTraits<Model>;
+  using law_type = typename traits::contact;
+  using particles_type = typename traits::particles;
+  using history_type = typename law_type::History;
+  using pair_params = typename law_type::Pair;
+
+  Solver(MaterialTable materials, Walls walls, Settings settings, law_type law = {})
+      : materials_(std::move(materials)), walls_(std::move(walls)), settings_(settings), law_(law) {
+    settings_.validate();
+    require("materials count", static_cast<double>(materials_.size()), Range::closed(1, 65535));
+    walls_.validate(materials_.size());
+  }
+
+  // ---- building the scene ----
+
+  /// Add a particle; returns its permanent id. Throws ParameterError on bad input.
+  std::uint64_t add_particle(const ParticleSpec& s) {
+    require("particle.radius", s.radius, Range::positive(), "m");
+    for (int k = 0; k < 3; ++k) {
+      require("particle.x", s.x[k], Range::finite(), "m");
+      require("particle.v", s.v[k], Range::finite(), "m/s");
+      require("particle.w", s.w[k], Range::finite(), "rad/s");
+    }
+    materials_.check_index(s.material);
+    if (!settings_.box.inside(s.x))
+      throw ParameterError("particle.x", "parameter 'particle.x' = (" + std::to_string(s.x.x) + ", " +
+                                             std::to_string(s.x.y) + ", " + std::to_string(s.x.z) +
+                                             ") m is outside the domain box along a bounded axis");
+    const Material& m = materials_[s.material];
+    const double mass = m.density * 4.0 / 3.0 * 3.141592653589793 * s.radius * s.radius * s.radius;
+    const std::uint64_t id = next_id_++;
+    p_.push_back(settings_.box.wrap(s.x), s.v, s.w, s.radius, mass, s.frozen, s.material, id);
+    dirty_ = true;
+    if (prepared_) check_new_radius(s.radius);
+    return id;
+  }
+
+  /// Remove every particle for which pred(index) is true; returns how many were removed.
+  template <class Pred>
+  std::size_t remove_if(Pred&& pred) {
+    std::size_t removed = 0;
+    for (std::size_t i = p_.size(); i-- > 0;)
+      if (pred(i)) { p_.swap_remove(i); ++removed; }
+    if (removed) dirty_ = true;
+    return removed;
+  }
+
+  /// Validate the scene, check the time step, build the lists and compute the first forces.
+  /// Called by the first step(); call it yourself to see the time-step report before running.
+  void prepare() {
+    if (settings_.skin < 0.0) {
+      double rmax = 0;
+      for (double r : p_.radius) rmax = std::max(rmax, r);
+      skin_ = rmax > 0 ? 0.2 * rmax : 1e-3;
+    } else {
+      skin_ = settings_.skin;
+    }
+    build_pair_table();
+    analyse_time_step();
+    check_periodic_lengths();
+    rebuild();
+    check_initial_overlaps();
+    compute_forces();
+    prepared_ = true;
+    keep_good_state();
+  }
+
+  // ---- running ----
+
+  void step() {
+    if (!prepared_) prepare();
+    const double h = 0.5 * settings_.dt;
+    const Vec3 g = settings_.gravity;
+    const std::size_t n = p_.size();
+    for (std::size_t i = 0; i < n; ++i) {  // half kick + drift
+      const double im = p_.inv_mass[i];
+      if (im == 0.0) continue;
+      p_.v[i] += h * (im * p_.f[i] + g);
+      p_.w[i] += (h * 2.5 * im / (p_.radius[i] * p_.radius[i])) * p_.torque[i];
+      p_.x[i] += settings_.dt * p_.v[i];
+    }
+    if (dirty_ || lists_.needs_rebuild(settings_.box, p_.x, skin_)) rebuild();
+    compute_forces();
+    std::size_t bad = n;
+    for (std::size_t i = 0; i < n; ++i) {  // second half kick
+      const double im = p_.inv_mass[i];
+      if (im == 0.0) continue;
+      p_.v[i] += h * (im * p_.f[i] + g);
+      p_.w[i] += (h * 2.5 * im / (p_.radius[i] * p_.radius[i])) * p_.torque[i];
+      if (!(isfinite(p_.v[i]) && isfinite(p_.x[i]) && isfinite(p_.w[i])) && bad == n) bad = i;
+    }
+    ++step_;
+    time_ += settings_.dt;
+    if (bad != n) fail(bad);
+    if (settings_.keep_state_every && step_ % settings_.keep_state_every == 0) keep_good_state();
+  }
+
+  /// Run n steps.
+  void run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  // ---- reading the state ----
+
+  particles_type& particles() noexcept { return p_; }
+  const particles_type& particles() const noexcept { return p_; }
+  const Settings& settings() const noexcept { return settings_; }
+  const MaterialTable& materials() const noexcept { return materials_; }
+  const Walls& walls() const noexcept { return walls_; }
+  const law_type& law() const noexcept { return law_; }
+  const NeighborList<history_type>& neighbors() const noexcept { return lists_; }
+  double time() const noexcept { return time_; }
+  std::uint64_t step_count() const noexcept { return step_; }
+  double skin() const noexcept { return skin_; }
+  const ContactStats& contact_stats() const noexcept { return stats_; }
+  const TimeStepReport& time_step_report() const noexcept { return dt_report_; }
+  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
+  std::size_t size() const noexcept { return p_.size(); }
+  int threads() const noexcept { return threads_used(); }
+
+  /// Translational plus rotational kinetic energy of the mobile particles, J.
+  double kinetic_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (p_.inv_mass[i] == 0.0) continue;
+      const double m = p_.mass[i];
+      e += 0.5 * m * norm2(p_.v[i]) + 0.2 * m * p_.radius[i] * p_.radius[i] * norm2(p_.w[i]);
+    }
+    return e;
+  }
+  /// Gravitational potential energy -m g.x of the mobile particles, J.
+  double potential_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.inv_mass[i] != 0.0) e -= p_.mass[i] * dot(settings_.gravity, p_.x[i]);
+    return e;
+  }
+  /// Elastic energy stored in the contacts (normal part), J.
+  double contact_energy() const {
+    double e = 0;
+    for_each_contact([&](std::size_t, std::size_t, const contact::Geometry& g, const pair_params& pp) {
+      e += law_.normal.potential(pp.n, g);
+    });
+    return e;
+  }
+  /// Total momentum of the mobile particles, kg m/s.
+  Vec3 momentum() const {
+    Vec3 s{};
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.inv_mass[i] != 0.0) s += p_.mass[i] * p_.v[i];
+    return s;
+  }
+
+  /// The step of the last good state kept, and a restore to it (done automatically on failure).
+  std::uint64_t good_state_step() const noexcept { return good_ ? good_->step : 0; }
+  void restore_good_state() {
+    if (!good_) return;
+    p_ = good_->particles;
+    lists_ = good_->lists;
+    time_ = good_->time;
+    step_ = good_->step;
+    dirty_ = true;
+  }
+
+  /// Visit every current particle-particle contact as (i, j, geometry, pair params); j is the
+  /// partner index, or walls() index + size() for a wall.
+  template <class Fn>
+  void for_each_contact(Fn&& fn) const {
+    const std::size_t nm = materials_.size();
+    for (std::size_t i = 0; i < p_.size() && i + 1 < lists_.offset.size(); ++i)
+      for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
+        const std::uint32_t j = lists_.partner[k];
+        contact::Geometry g;
+        if (pair_geometry(i, j, g)) fn(i, j, g, pair_tab_[p_.material[i] * nm + p_.material[j]]);
+      }
+    for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
+      const std::uint32_t i = lists_.wall_particle[k];
+      contact::Geometry g;
+      if (wall_geometry(i, lists_.wall_index[k], g))
+        fn(i, p_.size() + lists_.wall_index[k], g, pair_tab_[p_.material[i] * nm + walls_.material(lists_.wall_index[k])]);
+    }
+  }
+
+ private:
+  struct GoodState {
+    particles_type particles;
+    NeighborList<history_type> lists;
+    double time;
+    std::uint64_t step;
+  };
+
+  int threads_used() const noexcept {
+#if BURDEN_OMP
+    return settings_.threads > 0 ? settings_.threads : omp_get_max_threads();
+#else
+    return 1;
+#endif
+  }
+
+  void build_pair_table() {
+    const std::size_t nm = materials_.size();
+    pair_tab_.resize(nm * nm);
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = 0; b < nm; ++b) pair_tab_[a * nm + b] = law_.pair(materials_.pair(a, b));
+  }
+
+  /// Rayleigh time, Hertz contact time and the stability bound over every pair of particle
+  /// materials and sizes present (and particle-wall pairs) at the design impact speed.
+  void analyse_time_step() {
+    const std::size_t nm = materials_.size();
+    std::vector<double> rmin(nm, INFINITY), rmax(nm, 0.0);
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      rmin[p_.material[i]] = std::min(rmin[p_.material[i]], p_.radius[i]);
+      rmax[p_.material[i]] = std::max(rmax[p_.material[i]], p_.radius[i]);
+    }
+    TimeStepReport r;
+    r.dt = settings_.dt;
+    r.impact_speed = settings_.design_impact_speed;
+    r.rayleigh_time = r.contact_time = r.largest_stable_dt = INFINITY;
+    const double v = settings_.design_impact_speed;
+    auto consider = [&](std::size_t ma, double ra, std::size_t mb, double rb, bool wall) {
+      const double vol = 4.0 / 3.0 * 3.141592653589793;
+      const double mass_a = materials_[ma].density * vol * ra * ra * ra;
+      const double m_eff = wall ? mass_a : 1.0 / (1.0 / mass_a + 1.0 / (materials_[mb].density * vol * rb * rb * rb));
+      const double r_eff = wall ? ra : ra * rb / (ra + rb);
+      const auto& pp = pair_tab_[ma * nm + mb].n;
+      r.contact_time = std::min(r.contact_time, law_.normal.contact_time(pp, m_eff, r_eff, v));
+      r.largest_stable_dt = std::min(r.largest_stable_dt, law_.normal.max_stable_dt(pp, m_eff, r_eff, v));
+    };
+    for (std::size_t a = 0; a < nm; ++a) {
+      if (rmax[a] == 0.0) continue;
+      r.rayleigh_time = std::min(r.rayleigh_time, rayleigh_time(materials_[a], rmin[a]));
+      for (std::size_t b = 0; b < nm; ++b) {
+        if (rmax[b] == 0.0) continue;
+        for (double ra : {rmin[a], rmax[a]})
+          for (double rb : {rmin[b], rmax[b]}) consider(a, ra, b, rb, false);
+      }
+      for (std::size_t k = 0; k < walls_.count(); ++k)
+        for (double ra : {rmin[a], rmax[a]}) consider(a, ra, walls_.material(k), 0.0, true);
+    }
+    dt_report_ = r;
+    if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) return;
+    if (settings_.dt > r.largest_stable_dt)
+      throw UnstableTimeStepError(settings_.dt, r.largest_stable_dt,
+                                  "velocity Verlet on the stiffest contact at the design impact speed of " +
+                                      std::to_string(v) + " m/s; " + r.str());
+    if (r.warn()) {
+      warnings_.push_back("time step: " + r.str() + "; burden warns above " +
+                          std::to_string(int(100 * TimeStepReport::warn_fraction_rayleigh)) +
+                          " % of the Rayleigh time or below " +
+                          std::to_string(int(TimeStepReport::warn_steps_per_contact)) + " steps per contact");
+      std::cerr << "burden: warning: " << warnings_.back() << '\n';
+    }
+  }
+
+  void check_new_radius(double r) {
+    const double cutoff = 2.0 * r + skin_;
+    for (int k = 0; k < 3; ++k)
+      if (settings_.box.periodic[k] && settings_.box.length(k) < 2.0 * cutoff)
+        require("particle.radius", r, Range::open(0, 0.5 * (settings_.box.length(k) / 2.0 - skin_)), "m");
+  }
+
+  void check_periodic_lengths() {
+    double rmax = 0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    const double cutoff = 2.0 * rmax + skin_;
+    static const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      if (settings_.box.periodic[k])
+        require(std::string("box length along periodic ") + axis[k], settings_.box.length(k),
+                Range::open(2.0 * cutoff, INFINITY), "m (more than twice the largest diameter plus skin)");
+  }
+
+  void check_initial_overlaps() {
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
+        const std::uint32_t j = lists_.partner[k];
+        const double d = norm(settings_.box.separation(p_.x[i], p_.x[j]));
+        const double ov = p_.radius[i] + p_.radius[j] - d;
+        const double rs = std::min(p_.radius[i], p_.radius[j]);
+        if (ov > settings_.max_initial_overlap * rs)
+          throw ParameterError("initial overlap",
+                               "parameter 'initial overlap' of particles " + std::to_string(p_.id[i]) + " and " +
+                                   std::to_string(p_.id[j]) + " = " + std::to_string(ov / rs) +
+                                   " of the smaller radius is out of range; allowed: [0, " +
+                                   std::to_string(settings_.max_initial_overlap) + "] (Settings::max_initial_overlap)");
+      }
+    for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
+      const std::uint32_t i = lists_.wall_particle[k];
+      const WallHit hit = walls_.hit(lists_.wall_index[k], p_.x[i]);
+      const double ov = p_.radius[i] - hit.distance;
+      if (std::isfinite(ov) && ov > settings_.max_initial_overlap * p_.radius[i])
+        throw ParameterError("initial overlap",
+                             "parameter 'initial overlap' of particle " + std::to_string(p_.id[i]) + " with wall " +
+                                 std::to_string(lists_.wall_index[k]) + " = " + std::to_string(ov / p_.radius[i]) +
+                                 " of its radius is out of range; allowed: [0, " +
+                                 std::to_string(settings_.max_initial_overlap) + "] (Settings::max_initial_overlap)");
+    }
+  }
+
+  void rebuild() {
+    for (auto& x : p_.x) x = settings_.box.wrap(x);
+    double rmax = 0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    const double cell = std::max(2.0 * rmax + skin_, 1e-12);
+    grid_.build(settings_.box, p_.x, cell);
+    if (settings_.sort_every > 0 && builds_since_sort_++ % static_cast<unsigned>(settings_.sort_every) == 0) {
+      p_.permute(grid_.cell_order());
+      grid_.build(settings_.box, p_.x, cell);
+    }
+    lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_);
+    dirty_ = false;
+  }
+
+  bool pair_geometry(std::size_t i, std::size_t j, contact::Geometry& g) const noexcept {
+    const Vec3 d = settings_.box.separation(p_.x[i], p_.x[j]);
+    const double ri = p_.radius[i], rj = p_.radius[j];
+    const double rs = ri + rj, d2 = norm2(d);
+    if (d2 >= rs * rs) return false;
+    const double dist = std::sqrt(d2);
+    g.overlap = rs - dist;
+    g.n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
+    const double imi = p_.inv_mass[i], imj = p_.inv_mass[j];
+    const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
+    g.r_eff = ri * rj / rs;
+    g.m_eff = 1.0 / (imi + imj);
+    g.i_eff = 1.0 / (2.5 * imi / (ri * ri) + 2.5 * imj / (rj * rj));
+    g.v_rel = p_.v[j] - p_.v[i] - cross(ai * p_.w[i] + aj * p_.w[j], g.n);
+    g.v_n = dot(g.v_rel, g.n);
+    g.v_t = g.v_rel - g.v_n * g.n;
+    g.w_rel = p_.w[i] - p_.w[j];
+    g.dt = settings_.dt;
+    return true;
+  }
+
+  bool wall_geometry(std::size_t i, std::size_t wall, contact::Geometry& g) const noexcept {
+    const WallHit hit = walls_.hit(wall, p_.x[i]);
+    const double ri = p_.radius[i];
+    if (!(hit.distance < ri)) return false;
+    g.overlap = ri - hit.distance;
+    g.n = -hit.normal;
+    const double ai = ri - 0.5 * g.overlap;
+    g.r_eff = ri;
+    g.m_eff = p_.mass[i];
+    g.i_eff = 0.4 * p_.mass[i] * ri * ri;
+    g.v_rel = -p_.v[i] - cross(ai * p_.w[i], g.n);
+    g.v_n = dot(g.v_rel, g.n);
+    g.v_t = g.v_rel - g.v_n * g.n;
+    g.w_rel = p_.w[i];
+    g.dt = settings_.dt;
+    return true;
+  }
+
+  /// Contact forces of particle i's half-list pairs, accumulated into F/T (i's and its partners').
+  void pair_forces_of(std::size_t i, Vec3* F, Vec3* T, ContactStats& st) noexcept {
+    const std::size_t nm = materials_.size();
+    const Vec3 xi = p_.x[i], vi = p_.v[i], wi = p_.w[i];
+    const double ri = p_.radius[i], imi = p_.inv_mass[i];
+    const pair_params* row = &pair_tab_[p_.material[i] * nm];
+    Vec3 fi{}, ti{};
+    const Box& box = settings_.box;
+    for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
+      const std::uint32_t j = lists_.partner[k];
+      const Vec3 d = box.separation(xi, p_.x[j]);
+      const double rj = p_.radius[j];
+      const double rs = ri + rj, d2 = norm2(d);
+      if (d2 >= rs * rs) {
+        if constexpr (law_type::has_history)
+          if (!is_zero(lists_.history[k])) lists_.history[k] = history_type{};
+        continue;
+      }
+      contact::Geometry g;
+      const double dist = std::sqrt(d2);
+      g.overlap = rs - dist;
+      g.n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
+      const double imj = p_.inv_mass[j];
+      const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
+      g.r_eff = ri * rj / rs;
+      g.m_eff = 1.0 / (imi + imj);
+      g.i_eff = 1.0 / (2.5 * imi / (ri * ri) + 2.5 * imj / (rj * rj));
+      const Vec3 wj = p_.w[j];
+      g.v_rel = p_.v[j] - vi - cross(ai * wi + aj * wj, g.n);
+      g.v_n = dot(g.v_rel, g.n);
+      g.v_t = g.v_rel - g.v_n * g.n;
+      g.w_rel = wi - wj;
+      g.dt = settings_.dt;
+      const contact::Result res = law_(row[p_.material[j]], g, lists_.history[k]);
+      fi += res.force;
+      F[j] -= res.force;
+      const Vec3 arm = cross(g.n, res.tangential);
+      ti += ai * arm + res.torque;
+      T[j] += aj * arm - res.torque;
+      ++st.contacts;
+      st.max_overlap_ratio = std::max(st.max_overlap_ratio, g.overlap / rs);
+    }
+    F[i] += fi;
+    T[i] += ti;
+  }
+
+  void wall_forces() noexcept {
+    const std::size_t nm = materials_.size();
+    for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
+      const std::uint32_t i = lists_.wall_particle[k];
+      contact::Geometry g;
+      if (!wall_geometry(i, lists_.wall_index[k], g)) {
+        if constexpr (law_type::has_history)
+          if (!is_zero(lists_.wall_history[k])) lists_.wall_history[k] = history_type{};
+        continue;
+      }
+      const auto& pp = pair_tab_[p_.material[i] * nm + walls_.material(lists_.wall_index[k])];
+      const contact::Result res = law_(pp, g, lists_.wall_history[k]);
+      p_.f[i] += res.force;
+      p_.torque[i] += (p_.radius[i] - 0.5 * g.overlap) * cross(g.n, res.tangential) + res.torque;
+      ++stats_.wall_contacts;
+      stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, 0.5 * g.overlap / p_.radius[i]);
+    }
+  }
+
+  void compute_forces() {
+    const std::size_t n = p_.size();
+    stats_ = {};
+    const int nt = threads_used();
+    if (nt <= 1 || n < 2048) {
+      for (std::size_t i = 0; i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
+      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, p_.f.data(), p_.torque.data(), stats_);
+    } else {
+      threaded_pair_forces(nt);
+    }
+    wall_forces();
+  }
+
+  /// Pairs split over threads by contiguous ranges of i; each thread accumulates into its own
+  /// buffers, reduced in thread order: results are the same for a given thread count, and
+  /// equal to the serial ones to round-off.
+  void threaded_pair_forces([[maybe_unused]] int nt) {
+#if BURDEN_OMP
+    const std::size_t n = p_.size();
+    fbuf_.resize(static_cast<std::size_t>(nt));
+    tbuf_.resize(static_cast<std::size_t>(nt));
+    std::vector<ContactStats> st(static_cast<std::size_t>(nt));
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      auto& F = fbuf_[t];
+      auto& T = tbuf_[t];
+      F.assign(n, Vec3{});
+      T.assign(n, Vec3{});
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, F.data(), T.data(), st[t]);
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec3 f{}, tq{};
+        for (int u = 0; u < nt; ++u) { f += fbuf_[u][i]; tq += tbuf_[u][i]; }
+        p_.f[i] = f;
+        p_.torque[i] = tq;
+      }
+    }
+    for (const auto& s : st) {
+      stats_.contacts += s.contacts;
+      stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, s.max_overlap_ratio);
+    }
+#endif
+  }
+
+  void keep_good_state() {
+    if (settings_.keep_state_every == 0) return;
+    if (!good_) good_.emplace(GoodState{p_, lists_, time_, step_});
+    else *good_ = GoodState{p_, lists_, time_, step_};
+  }
+
+  [[noreturn]] void fail(std::size_t i) {
+    const std::uint64_t id = p_.id[i];
+    const char* what = !isfinite(p_.x[i]) ? "position" : (!isfinite(p_.v[i]) ? "velocity" : "angular velocity");
+    const std::uint64_t at = step_;
+    restore_good_state();
+    throw NonFiniteError(at, id, what, good_ ? good_->step : 0);
+  }
+
+  MaterialTable materials_;
+  Walls walls_;
+  Settings settings_;
+  law_type law_;
+  particles_type p_;
+  std::vector<pair_params> pair_tab_;
+  NeighborList<history_type> lists_;
+  CellGrid grid_;
+  ContactStats stats_;
+  TimeStepReport dt_report_;
+  std::vector<std::string> warnings_;
+  std::vector<std::vector<Vec3>> fbuf_, tbuf_;
+  std::optional<GoodState> good_;
+  double skin_ = 0;
+  double time_ = 0;
+  std::uint64_t step_ = 0;
+  std::uint64_t next_id_ = 0;
+  unsigned builds_since_sort_ = 0;
+  bool prepared_ = false;
+  bool dirty_ = true;
+};
+
+}  // namespace burden
