@@ -105,7 +105,8 @@ inline void draw_rect(Image& img, int x0, int y0, int x1, int y1, Rgb c, int thi
 // ---------------------------------------------------------------- text
 
 namespace detail {
-/// Classic 5x7 font, ASCII 32..126: 5 columns per glyph, bit k of a column is row k (top = 0).
+/// Classic 5x7 font, ASCII 32..126: 5 columns per glyph, bit k of a column is row k (top = 0);
+/// row 7 holds the descenders of g, j, p, q, y.
 inline constexpr std::array<std::uint8_t, 95 * 5> font5x7 = {
     0x00, 0x00, 0x00, 0x00, 0x00,  // space
     0x00, 0x00, 0x5F, 0x00, 0x00,  // !
@@ -178,17 +179,17 @@ inline constexpr std::array<std::uint8_t, 95 * 5> font5x7 = {
     0x38, 0x44, 0x44, 0x48, 0x7F,  // d
     0x38, 0x54, 0x54, 0x54, 0x18,  // e
     0x08, 0x7E, 0x09, 0x01, 0x02,  // f
-    0x0C, 0x52, 0x52, 0x52, 0x3E,  // g
+    0x18, 0xA4, 0xA4, 0xA4, 0x7C,  // g
     0x7F, 0x08, 0x04, 0x04, 0x78,  // h
     0x00, 0x44, 0x7D, 0x40, 0x00,  // i
-    0x20, 0x40, 0x44, 0x3D, 0x00,  // j
+    0x40, 0x80, 0x84, 0x7D, 0x00,  // j
     0x7F, 0x10, 0x28, 0x44, 0x00,  // k
     0x00, 0x41, 0x7F, 0x40, 0x00,  // l
     0x7C, 0x04, 0x18, 0x04, 0x78,  // m
     0x7C, 0x08, 0x04, 0x04, 0x78,  // n
     0x38, 0x44, 0x44, 0x44, 0x38,  // o
-    0x7C, 0x14, 0x14, 0x14, 0x08,  // p
-    0x08, 0x14, 0x14, 0x18, 0x7C,  // q
+    0xFC, 0x24, 0x24, 0x24, 0x18,  // p
+    0x18, 0x24, 0x24, 0x18, 0xFC,  // q
     0x7C, 0x08, 0x04, 0x04, 0x08,  // r
     0x48, 0x54, 0x54, 0x54, 0x20,  // s
     0x04, 0x3F, 0x44, 0x40, 0x20,  // t
@@ -196,7 +197,7 @@ inline constexpr std::array<std::uint8_t, 95 * 5> font5x7 = {
     0x1C, 0x20, 0x40, 0x20, 0x1C,  // v
     0x3C, 0x40, 0x30, 0x40, 0x3C,  // w
     0x44, 0x28, 0x10, 0x28, 0x44,  // x
-    0x0C, 0x50, 0x50, 0x50, 0x3C,  // y
+    0x1C, 0xA0, 0xA0, 0xA0, 0x7C,  // y
     0x44, 0x64, 0x54, 0x4C, 0x44,  // z
     0x00, 0x08, 0x36, 0x41, 0x00,  // {
     0x00, 0x00, 0x7F, 0x00, 0x00,  // |
@@ -205,7 +206,8 @@ inline constexpr std::array<std::uint8_t, 95 * 5> font5x7 = {
 };
 }  // namespace detail
 
-/// Glyph cell: 5x7 ink plus one column and two rows of spacing, times `scale`.
+/// Glyph cell: 5x7 ink above the baseline (descenders one row below), one column of spacing;
+/// all times `scale`.
 constexpr int glyph_advance(int scale = 1) noexcept { return 6 * scale; }
 constexpr int text_height(int scale = 1) noexcept { return 7 * scale; }
 inline int text_width(std::string_view s, int scale = 1) noexcept {
@@ -221,7 +223,7 @@ inline void draw_text(Image& img, int x, int y, std::string_view s, Rgb c, int s
     const std::size_t g = static_cast<std::size_t>(code - 32) * 5;
     for (int col = 0; col < 5; ++col) {
       const std::uint8_t bits = detail::font5x7[g + static_cast<std::size_t>(col)];
-      for (int row = 0; row < 7; ++row)
+      for (int row = 0; row < 8; ++row)
         if (bits & (1u << row))
           fill_rect(img, x + col * scale, y + row * scale, x + (col + 1) * scale, y + (row + 1) * scale, c);
     }
@@ -251,7 +253,7 @@ inline void draw_text_vertical(Image& img, int x, int y, std::string_view s, Rgb
     const std::size_t g = static_cast<std::size_t>(code - 32) * 5;
     for (int col = 0; col < 5; ++col) {
       const std::uint8_t bits = detail::font5x7[g + static_cast<std::size_t>(col)];
-      for (int row = 0; row < 7; ++row)
+      for (int row = 0; row < 8; ++row)
         if (bits & (1u << row)) {
           // (col, row) -> image (row, -col): glyph top faces left.
           const int px = left + row * scale, py = base - (col + 1) * scale;
