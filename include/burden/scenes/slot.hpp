@@ -1,0 +1,287 @@
+// SPDX-License-Identifier: MIT
+// burden: the COREX reduction-shaft slot model (MODEL.md section 6): geometry, filling, screw
+// discharge and recycling to the top. SI units (m, kg, s).
+//
+// Axes: x across the slot (0 .. width), y up (the floor at y = 0), z the periodic depth of the
+// particle slab (4 d_p). The screws lie on the floor, reaching in from each side wall; particles
+// leave through an opening at each screw tip into a trough, from which they are taken at a set
+// mass rate and charged again on the burden surface.
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "../boundary/box.hpp"
+#include "../boundary/walls.hpp"
+#include "../core/error.hpp"
+#include "../core/random.hpp"
+#include "../core/vec3.hpp"
+
+namespace burden::scenes {
+
+/// Dimensions of the slot. The thesis's Fig. 4.2 is not in our text: these defaults are
+/// MODEL.md's documented reading (3.0 m x 6.6 m, the 20 x 44 mesh of 0.15 m cells).
+struct SlotGeometry {
+  double width = 3.0;              ///< m, between the side walls at the floor
+  double height = 6.6;             ///< m, the modelled shaft height (top of the gas mesh)
+  double depth = 0.24;             ///< m, periodic slab depth (4 d_p for 60 mm spheres)
+  double taper = 0.0;              ///< m, each side wall leans inwards by this much at `height`
+  double screw_length = 0.9;       ///< m, how far each screw reaches in from its wall
+  double opening_width = 0.3;      ///< m, the discharge opening at each screw tip
+  double trough_depth = 0.4;       ///< m, below the floor: where discharged particles gather
+  double headroom = 3.5;           ///< m of domain above `height`, for pouring and charging
+  std::uint32_t wall_material = 0; ///< material index of all walls
+
+  void validate() const {
+    require("slot.width", width, Range::positive(), "m");
+    require("slot.height", height, Range::positive(), "m");
+    require("slot.depth", depth, Range::positive(), "m");
+    require("slot.taper", taper, Range::closed(0.0, 0.45 * width), "m");
+    require("slot.opening_width", opening_width, Range::positive(), "m");
+    require("slot.screw_length", screw_length, Range::open(0.5 * opening_width, 0.5 * width - 0.5 * opening_width), "m");
+    require("slot.trough_depth", trough_depth, Range::positive(), "m");
+    require("slot.headroom", headroom, Range::non_negative(), "m");
+  }
+
+  double top() const { return height + headroom; }
+  /// x of the screw tips (centres of the openings).
+  std::array<double, 2> tips() const { return {screw_length, width - screw_length}; }
+  /// Inner x bounds of the side walls at height y (taper grows linearly up to `height`).
+  std::array<double, 2> walls_at(double y) const {
+    const double s = taper * std::clamp(y / height, 0.0, 1.0 + headroom / height);
+    return {s, width - s};
+  }
+
+  Box box() const {
+    Box b;
+    b.lo = {-0.05 * width, -trough_depth - 0.1, 0.0};
+    b.hi = {1.05 * width, top() + 0.1, depth};
+    b.periodic = {false, false, true};
+    return b;
+  }
+
+  /// Side walls, floor with the two openings, and the troughs below them.
+  Walls walls() const {
+    Walls w;
+    const auto [t1, t2] = tips();
+    const double h = 0.5 * opening_width, yt = -trough_depth;
+    const double top_left = taper * top() / height;
+    auto add = [&](std::vector<std::array<double, 2>> v) { w.add(PolylineWall{std::move(v), wall_material}); };
+    add({{top_left, top()}, {0.0, 0.0}, {t1 - h, 0.0}, {t1 - h, yt}});
+    add({{t1 + h, yt}, {t1 + h, 0.0}, {t2 - h, 0.0}, {t2 - h, yt}});
+    add({{t2 + h, yt}, {t2 + h, 0.0}, {width, 0.0}, {width - top_left, top()}});
+    w.add(PlaneWall{{0.0, yt, 0.0}, {0.0, 1.0, 0.0}, wall_material});
+    return w;
+  }
+};
+
+/// Places spheres at random, without overlap, in the slot from the floor up, at a loose solid
+/// fraction; gravity then packs them ("pour and settle"). Random sequential addition: each sphere
+/// tries random positions in the current layer until one is free. A lattice start would be faster
+/// to fill but makes monodisperse spheres crystallise (solid fraction 0.70 instead of about 0.6).
+/// Reproducible from the seed.
+struct PourFill {
+  double solid_fraction = 0.30;  ///< of the loose, poured cloud
+  double speed = 0.2;            ///< m/s, random initial speeds (standard deviation per axis)
+  double floor_clearance = 0.1;  ///< m above the floor for the lowest spheres
+  std::uint64_t seed = 1;
+
+  /// radius_of(k) gives sphere k's radius; add(x, v, k) is called for k = 0 .. count-1.
+  /// Returns the height of the top of the cloud.
+  template <class RadiusOf, class Add>
+  double fill(const SlotGeometry& g, std::size_t count, RadiusOf&& radius_of, Add&& add) const {
+    require("fill.solid_fraction", solid_fraction, Range::open(0.0, 0.45));
+    Random rng(seed);
+    double rmax = 0, vol = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double r = radius_of(k);
+      require("particle.radius", r, Range::positive(), "m");
+      rmax = std::max(rmax, r);
+      vol += 4.18879020478639 * r * r * r;
+    }
+    // grid hash of placed spheres, cells of 2 rmax
+    const double c = 2.0 * rmax;
+    const int nx = std::max(1, static_cast<int>(std::ceil(g.width / c)) + 2);
+    const int nz = std::max(1, static_cast<int>(std::floor(g.depth / c)));
+    std::vector<std::vector<std::pair<Vec3, double>>> cells;
+    auto cell_of = [&](const Vec3& x, int& ix, int& iy, int& iz) {
+      ix = std::clamp(static_cast<int>(std::floor(x.x / c)) + 1, 0, nx - 1);
+      iy = std::max(0, static_cast<int>(std::floor(x.y / c)));
+      iz = std::clamp(static_cast<int>(std::floor(x.z / g.depth * nz)), 0, nz - 1);
+    };
+    auto at = [&](int ix, int iy, int iz) -> std::vector<std::pair<Vec3, double>>& {
+      const std::size_t idx = (static_cast<std::size_t>(iy) * nz + iz) * nx + ix;
+      if (idx >= cells.size()) cells.resize(idx + 1);
+      return cells[idx];
+    };
+    auto free_at = [&](const Vec3& x, double r) {
+      int ix, iy, iz;
+      cell_of(x, ix, iy, iz);
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int jx = ix + dx, jy = iy + dy, jz = ((iz + dz) % nz + nz) % nz;
+            if (jx < 0 || jx >= nx || jy < 0) continue;
+            for (const auto& [y, ry] : at(jx, jy, jz)) {
+              Vec3 d = y - x;
+              d.z -= g.depth * std::nearbyint(d.z / g.depth);
+              if (norm2(d) < (r + ry) * (r + ry)) return false;
+            }
+            if (nz == 1) break;  // a single cell along z: the other dz are the same cell
+          }
+      return true;
+    };
+    // fill in layers of height c, each to the target solid fraction
+    double y0 = floor_clearance, top = 0;
+    std::size_t k = 0;
+    while (k < count) {
+      const auto [xl, xr] = g.walls_at(y0 + c);
+      const double layer_vol = (xr - xl) * c * g.depth;
+      double placed = 0;
+      int misses = 0;
+      while (k < count && placed < solid_fraction * layer_vol && misses < 2000) {
+        const double r = radius_of(k);
+        const Vec3 x{rng.uniform(xl + 1.02 * r, xr - 1.02 * r), rng.uniform(y0 + r, y0 + c - r),
+                     rng.uniform(0.0, g.depth)};
+        if (!free_at(x, r)) { ++misses; continue; }
+        int ix, iy, iz;
+        cell_of(x, ix, iy, iz);
+        at(ix, iy, iz).push_back({x, r});
+        add(x, Vec3{speed * rng.normal(), speed * rng.normal(), speed * rng.normal()}, k++);
+        placed += 4.18879020478639 * r * r * r;
+        misses = 0;
+        top = std::max(top, x.y + r);
+      }
+      y0 += c;
+      if (k < count && y0 + c > g.top())
+        throw ParameterError("particle count", "parameter 'particle count' = " + std::to_string(count) +
+                                                   " does not fit the slot's domain when poured at solid fraction " +
+                                                   std::to_string(solid_fraction) + "; allowed: at most " +
+                                                   std::to_string(k) + " (raise slot.headroom)");
+    }
+    (void)vol;
+    return top;
+  }
+};
+
+/// A particle taken out by the screws: what is needed to charge it again.
+struct Removed {
+  std::uint64_t id;
+  double radius;
+  std::uint32_t material;
+  double mass;
+};
+
+/// The two screws: particles whose centres have dropped below the floor through an opening are
+/// taken out at a set total mass rate (split evenly between the screws, lowest particle first).
+/// A rate <= 0 takes every such particle at once. No backlog builds up: a screw that finds its
+/// trough empty does not take more later, so the measured rate falls below the set one when the
+/// bed cannot feed it (the summary reports both).
+class ScrewDischarge {
+ public:
+  ScrewDischarge(const SlotGeometry& g, double mass_rate) : g_(g), rate_(mass_rate) {
+    require("discharge.mass_rate", mass_rate, Range::finite(), "kg/s");
+  }
+
+  template <class S>
+  std::vector<Removed> apply(S& solver) {
+    std::vector<Removed> out;
+    auto& p = solver.particles();
+    const double dt = solver.settings().dt;
+    for (int screw = 0; screw < 2; ++screw) {
+      // candidates of this screw: below the floor, on its side of the slot
+      const double mid = 0.5 * g_.width;
+      std::vector<std::uint32_t> cand;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.x[i].y < -p.radius[i] && ((p.x[i].x < mid) == (screw == 0)) && p.inv_mass[i] != 0.0)
+          cand.push_back(static_cast<std::uint32_t>(i));
+      if (rate_ <= 0.0) {
+        for (auto i : cand) out.push_back({p.id[i], p.radius[i], p.material[i], p.mass[i]});
+      } else {
+        budget_[screw] += 0.5 * rate_ * dt;
+        std::sort(cand.begin(), cand.end(), [&](auto a, auto b) { return p.x[a].y < p.x[b].y; });
+        std::size_t k = 0;
+        while (k < cand.size() && budget_[screw] >= p.mass[cand[k]]) {
+          budget_[screw] -= p.mass[cand[k]];
+          const auto i = cand[k++];
+          out.push_back({p.id[i], p.radius[i], p.material[i], p.mass[i]});
+        }
+        // no backlog: a screw that emptied its trough keeps at most one particle's worth
+        if (!cand.empty()) m_ref_ = p.mass[cand.back()];
+        if (k == cand.size()) budget_[screw] = std::min(budget_[screw], m_ref_);
+      }
+    }
+    if (!out.empty()) {
+      std::vector<std::uint64_t> ids;
+      for (const auto& r : out) { ids.push_back(r.id); mass_ += r.mass; }
+      std::sort(ids.begin(), ids.end());
+      solver.remove_if([&](std::size_t i) { return std::binary_search(ids.begin(), ids.end(), p.id[i]); });
+      count_ += out.size();
+    }
+    return out;
+  }
+
+  double set_rate() const noexcept { return rate_; }
+  double discharged_mass() const noexcept { return mass_; }
+  std::size_t discharged_count() const noexcept { return count_; }
+
+ private:
+  SlotGeometry g_;
+  double rate_;
+  double budget_[2] = {0, 0};
+  double m_ref_ = 0;
+  double mass_ = 0;
+  std::size_t count_ = 0;
+};
+
+/// Charges particles again on the burden surface: at a random x across the slot, a random depth,
+/// just above the highest sphere within one diameter of that x (so a charged sphere never lands
+/// inside the bed), at rest. Reproducible from its seed.
+class TopCharger {
+ public:
+  TopCharger(const SlotGeometry& g, std::uint64_t seed) : g_(g), rng_(seed) {}
+
+  /// Add each removed sphere back; on_added(new_id, removed) lets the caller carry tags over.
+  template <class S, class OnAdded>
+  void apply(S& solver, const std::vector<Removed>& removed, OnAdded&& on_added) {
+    if (removed.empty()) return;
+    auto& p = solver.particles();
+    double dmax = 0;
+    for (double r : p.radius) dmax = std::max(dmax, 2 * r);
+    for (const auto& r : removed) dmax = std::max(dmax, 2 * r.radius);
+    const int nc = std::max(1, static_cast<int>(g_.width / dmax));
+    const double cw = g_.width / nc;
+    std::vector<double> top(static_cast<std::size_t>(nc), 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int c = std::clamp(static_cast<int>(p.x[i].x / cw), 0, nc - 1);
+      top[c] = std::max(top[c], p.x[i].y + p.radius[i]);
+    }
+    for (const auto& r : removed) {
+      const double y_guess = *std::max_element(top.begin(), top.end());
+      const auto [xl, xr] = g_.walls_at(std::min(y_guess, g_.top()));
+      const double x = rng_.uniform(xl + r.radius * 1.05, xr - r.radius * 1.05);
+      const double z = rng_.uniform(0.0, g_.depth);
+      const int c = std::clamp(static_cast<int>(x / cw), 0, nc - 1);
+      double y = top[c];
+      if (c > 0) y = std::max(y, top[c - 1]);
+      if (c + 1 < nc) y = std::max(y, top[c + 1]);
+      y += r.radius * 1.05;
+      if (y > g_.top() - r.radius)
+        throw ParameterError("slot.headroom", "parameter 'slot.headroom' = " + std::to_string(g_.headroom) +
+                                                  " m is too small to charge on top of the bed; allowed: more");
+      const std::uint64_t id = solver.add_particle({{x, y, z}, r.radius, r.material, {}, {}, false});
+      top[c] = y + r.radius;
+      on_added(id, r);
+    }
+  }
+
+ private:
+  SlotGeometry g_;
+  Random rng_;
+};
+
+}  // namespace burden::scenes

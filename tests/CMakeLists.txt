@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(burden_catch_main OBJECT catch_main.cpp)
+target_link_libraries(burden_catch_main PUBLIC Catch2::Catch2)
+
+# burden_test(<name> SOURCES <files...> [LABELS <labels...>] [OPENMP])
+# One executable per area; every TEST_CASE becomes its own CTest test.
+function(burden_test name)
+  cmake_parse_arguments(T "OPENMP" "" "SOURCES;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:burden_catch_main>)
+  target_link_libraries(${name} PRIVATE burden::burden burden_warnings Catch2::Catch2)
+  if(T_OPENMP AND TARGET burden::openmp)
+    target_link_libraries(${name} PRIVATE burden::openmp)
+  endif()
+  set(_labels ${T_LABELS})
+  if(NOT _labels)
+    set(_labels unit)
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${_labels}"
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Every test folder mirrors include/burden/.
+foreach(area core contact neighbor boundary io analysis scenes system)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
