@@ -163,7 +163,7 @@ class Solver {
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
       p_.v[i] += h * (im * p_.f[i] + g);
-      p_.w[i] += (h * 2.5 * im / (p_.radius[i] * p_.radius[i])) * p_.torque[i];
+      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
       p_.x[i] += settings_.dt * p_.v[i];
     }
     if (dirty_ || lists_.needs_rebuild(settings_.box, p_.x, skin_)) rebuild();
@@ -173,7 +173,7 @@ class Solver {
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
       p_.v[i] += h * (im * p_.f[i] + g);
-      p_.w[i] += (h * 2.5 * im / (p_.radius[i] * p_.radius[i])) * p_.torque[i];
+      p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
       if (!(isfinite(p_.v[i]) && isfinite(p_.x[i]) && isfinite(p_.w[i])) && bad == n) bad = i;
     }
     ++step_;
@@ -411,7 +411,7 @@ class Solver {
     const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
     g.r_eff = ri * rj / rs;
     g.m_eff = 1.0 / (imi + imj);
-    g.i_eff = 1.0 / (2.5 * imi / (ri * ri) + 2.5 * imj / (rj * rj));
+    g.inv_inertia = p_.inv_inertia[i] + p_.inv_inertia[j];
     g.v_rel = p_.v[j] - p_.v[i] - cross(ai * p_.w[i] + aj * p_.w[j], g.n);
     g.v_n = dot(g.v_rel, g.n);
     g.v_t = g.v_rel - g.v_n * g.n;
@@ -429,7 +429,7 @@ class Solver {
     const double ai = ri - 0.5 * g.overlap;
     g.r_eff = ri;
     g.m_eff = p_.mass[i];
-    g.i_eff = 0.4 * p_.mass[i] * ri * ri;
+    g.inv_inertia = p_.inv_inertia[i];
     g.v_rel = -p_.v[i] - cross(ai * p_.w[i], g.n);
     g.v_n = dot(g.v_rel, g.n);
     g.v_t = g.v_rel - g.v_n * g.n;
@@ -442,13 +442,16 @@ class Solver {
   void pair_forces_of(std::size_t i, Vec3* F, Vec3* T, ContactStats& st) noexcept {
     const std::size_t nm = materials_.size();
     const Vec3 xi = p_.x[i], vi = p_.v[i], wi = p_.w[i];
-    const double ri = p_.radius[i], imi = p_.inv_mass[i];
+    const double ri = p_.radius[i], imi = p_.inv_mass[i], iii = p_.inv_inertia[i];
     const pair_params* row = &pair_tab_[p_.material[i] * nm];
     Vec3 fi{}, ti{};
-    const Box& box = settings_.box;
+    const PeriodicImage image(settings_.box);
+    const double dt = settings_.dt;
+    std::size_t contacts = 0;
+    double max_ratio = st.max_overlap_ratio;
     for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
       const std::uint32_t j = lists_.partner[k];
-      const Vec3 d = box.separation(xi, p_.x[j]);
+      const Vec3 d = image(p_.x[j] - xi);
       const double rj = p_.radius[j];
       const double rs = ri + rj, d2 = norm2(d);
       if (d2 >= rs * rs) {
@@ -457,32 +460,52 @@ class Solver {
         continue;
       }
       contact::Geometry g;
-      const double dist = std::sqrt(d2);
-      g.overlap = rs - dist;
-      g.n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
-      const double imj = p_.inv_mass[j];
+      const double inv_dist = 1.0 / std::sqrt(d2);
+      g.overlap = rs - d2 * inv_dist;
+      g.n = inv_dist * d;
       const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
       g.r_eff = ri * rj / rs;
-      g.m_eff = 1.0 / (imi + imj);
-      g.i_eff = 1.0 / (2.5 * imi / (ri * ri) + 2.5 * imj / (rj * rj));
+      g.m_eff = 1.0 / (imi + p_.inv_mass[j]);
+      g.inv_inertia = iii + p_.inv_inertia[j];
       const Vec3 wj = p_.w[j];
       g.v_rel = p_.v[j] - vi - cross(ai * wi + aj * wj, g.n);
       g.v_n = dot(g.v_rel, g.n);
       g.v_t = g.v_rel - g.v_n * g.n;
       g.w_rel = wi - wj;
-      g.dt = settings_.dt;
+      g.dt = dt;
       const contact::Result res = law_(row[p_.material[j]], g, lists_.history[k]);
       fi += res.force;
       F[j] -= res.force;
       const Vec3 arm = cross(g.n, res.tangential);
       ti += ai * arm + res.torque;
       T[j] += aj * arm - res.torque;
-      ++st.contacts;
-      st.max_overlap_ratio = std::max(st.max_overlap_ratio, g.overlap / rs);
+      ++contacts;
+      if (g.overlap > max_ratio * rs) max_ratio = g.overlap / rs;
     }
     F[i] += fi;
     T[i] += ti;
+    st.contacts += contacts;
+    st.max_overlap_ratio = max_ratio;
   }
+
+  /// Nearest image along the periodic axes, with the box lengths and their inverses in registers.
+  struct PeriodicImage {
+    double Lx, Ly, Lz;
+    bool px, py, pz;
+    explicit PeriodicImage(const Box& b) noexcept
+        : Lx(b.length(0)), Ly(b.length(1)), Lz(b.length(2)), px(b.periodic[0]), py(b.periodic[1]), pz(b.periodic[2]) {}
+    /// Listed pairs are closer than half a box length (positions are wrapped at each build and
+    /// move less than half a skin between builds), so one conditional shift per axis suffices.
+    static BURDEN_INLINE double shift(double d, double L) noexcept {
+      return d > 0.5 * L ? d - L : (d < -0.5 * L ? d + L : d);
+    }
+    BURDEN_INLINE Vec3 operator()(Vec3 d) const noexcept {
+      if (px) d.x = shift(d.x, Lx);
+      if (py) d.y = shift(d.y, Ly);
+      if (pz) d.z = shift(d.z, Lz);
+      return d;
+    }
+  };
 
   void wall_forces() noexcept {
     const std::size_t nm = materials_.size();

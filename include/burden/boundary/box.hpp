@@ -32,7 +32,7 @@ struct Box {
     for (int k = 0; k < 3; ++k)
       if (periodic[k]) {
         const double L = hi[k] - lo[k];
-        d[k] -= L * std::nearbyint(d[k] / L);
+        d[k] -= L * std::nearbyint(d[k] * (1.0 / L));
       }
     return d;
   }

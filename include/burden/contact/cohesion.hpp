@@ -15,7 +15,7 @@ struct NoCohesion {
   static constexpr std::string_view name = "no_cohesion";
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  double operator()(const Pair&, const Geometry&, const NormalForce&) const noexcept { return 0.0; }
+  BURDEN_INLINE double operator()(const Pair&, const Geometry&, const NormalForce&) const noexcept { return 0.0; }
 };
 
 /// Simplified JKR cohesion (after Johnson, Kendall & Roberts, Proc. R. Soc. A 324 (1971) 301; in
@@ -29,7 +29,7 @@ struct SimplifiedJKR {
     double k_c;  ///< J/m^3
   };
   Pair pair(const MaterialPair& m) const { return {m.cohesion}; }
-  double operator()(const Pair& p, const Geometry&, const NormalForce& nf) const noexcept {
+  BURDEN_INLINE double operator()(const Pair& p, const Geometry&, const NormalForce& nf) const noexcept {
     return p.k_c * std::numbers::pi * nf.contact_radius * nf.contact_radius;
   }
 };

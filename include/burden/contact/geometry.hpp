@@ -12,7 +12,7 @@ struct Geometry {
   Vec3 n;             ///< unit normal from the centre of i towards j
   double r_eff;       ///< R*, 1/R* = 1/R_i + 1/R_j (wall: R_i), m
   double m_eff;       ///< m_ij, 1/m_ij = 1/m_i + 1/m_j (wall or frozen partner: m_i), kg
-  double i_eff;       ///< effective moment of inertia 1/I = 1/I_i + 1/I_j, kg m^2 (rolling laws)
+  double inv_inertia;  ///< 1/I_i + 1/I_j (wall: 1/I_i), 1/(kg m^2); rolling laws cap their torque with it
   Vec3 v_rel;         ///< velocity of j's surface relative to i's at the contact point, m/s
   double v_n;         ///< v_rel . n (negative while approaching), m/s
   Vec3 v_t;           ///< tangential part of v_rel, m/s

@@ -84,7 +84,7 @@ struct Law {
   Pair pair(const MaterialPair& m) const { return {normal.pair(m), tangential.pair(m), rolling.pair(m), cohesion.pair(m)}; }
 
   /// Force and torques on i for one contact; h is updated in place.
-  Result operator()(const Pair& p, const Geometry& g, History& h) const noexcept {
+  BURDEN_INLINE Result operator()(const Pair& p, const Geometry& g, History& h) const noexcept {
     const NormalForce nf = normal(p.n, g);
     const double fn = nf.total - cohesion(p.c, g, nf);
     const Vec3 ft = tangential(p.t, g, nf, h.tangential);

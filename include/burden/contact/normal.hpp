@@ -27,7 +27,7 @@ struct HertzDamped {
   };
   Pair pair(const MaterialPair& m) const { return {m.E_star, hertz_damping_from_restitution(m.restitution)}; }
 
-  NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
+  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
     const double a = std::sqrt(g.r_eff * g.overlap);             // contact radius
     const double elastic = (4.0 / 3.0) * p.E_star * a * g.overlap; // = 4/3 E* sqrt(R*) d^1.5
     const double damp = p.c_n * std::sqrt(6.0 * g.m_eff * p.E_star * a);
@@ -79,7 +79,7 @@ struct LinearSpringDashpot {
     require("LinearSpringDashpot.stiffness", stiffness, Range::positive(), "N/m");
     return {stiffness, linear_damping_ratio_from_restitution(m.restitution)};
   }
-  NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
+  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
     const double elastic = p.k_n * g.overlap;
     const double total = elastic - 2.0 * p.zeta * std::sqrt(p.k_n * g.m_eff) * g.v_n;
     return {elastic, total > 0 ? total : 0.0, std::sqrt(g.r_eff * g.overlap)};

@@ -16,7 +16,7 @@ struct NoRolling {
   using History = NoHistory;
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
+  BURDEN_INLINE Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
 };
 
 /// The thesis's rolling friction (Table 3.1; Zhou et al. 1999): a torque of constant magnitude
@@ -30,13 +30,14 @@ struct ConstantRolling {
     double mu_r;  ///< m
   };
   Pair pair(const MaterialPair& m) const { return {m.rolling}; }
-  Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History&) const noexcept {
-    const double w = norm(g.w_rel);
-    if (w == 0.0 || p.mu_r == 0.0) return {};
-    const double cap = g.i_eff * w / g.dt;
-    const double mag = std::fmin(p.mu_r * nf.elastic, cap);
+  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History&) const noexcept {
+    const double w2 = norm2(g.w_rel);
+    if (w2 == 0.0 || p.mu_r == 0.0) return {};
+    const double w = std::sqrt(w2);
+    const double mag = p.mu_r * nf.elastic;
+    // would this torque reverse the relative spin within the step? then just stop it
+    if (mag * g.dt * g.inv_inertia > w) return (-1.0 / (g.dt * g.inv_inertia)) * g.w_rel;
     return (-mag / w) * g.w_rel;
-  }
-};
+  }};
 
 }  // namespace burden::contact

@@ -24,11 +24,17 @@ struct TangentialHistory {
 namespace detail {
 /// Add this step's slip and turn the stored displacement into the current tangent plane,
 /// keeping its length (the contact plane rotates as the pair rolls over each other).
-inline Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
-  const double len2 = norm2(d);
-  d -= dot(d, g.n) * g.n;
-  const double proj2 = norm2(d);
-  if (proj2 > 0.0 && proj2 != len2) d *= std::sqrt(len2 / proj2);
+BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
+  const double dn = dot(d, g.n);
+  if (dn != 0.0) {
+    const double len2 = norm2(d);
+    d -= dn * g.n;
+    // the rotation per step is tiny: rescale only when it changes the length beyond round-off
+    if (dn * dn > 1e-14 * len2) {
+      const double proj2 = norm2(d);
+      if (proj2 > 0.0) d *= std::sqrt(len2 / proj2);
+    }
+  }
   return d + g.dt * g.v_t;
 }
 }  // namespace detail
@@ -39,7 +45,7 @@ struct NoTangential {
   using History = NoHistory;
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
+  BURDEN_INLINE Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
 };
 
 /// The thesis's tangential law (Table 3.1; Zhu et al. 2007, after Mindlin & Deresiewicz):
@@ -62,35 +68,41 @@ struct ThesisTangential {
     return {m.friction, (2.0 - m.poisson) / (2.0 * (1.0 - m.poisson)),
             damping >= 0 ? damping : hertz_damping_from_restitution(m.restitution)};
   }
-  Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
     const double s_max = p.mu * g.overlap * p.s_ratio;
     Vec3 d = detail::advance_displacement(h.disp, g);
-    const double s = norm(d);
+    const double s2 = norm2(d);
     const double f_max = p.mu * nf.elastic;
-    if (s_max <= 0.0 || s == 0.0) {
+    if (s_max <= 0.0 || s2 == 0.0) {
       h.disp = d;
       return {};
     }
-    const Vec3 t = (1.0 / s) * d;
-    if (s >= s_max) {  // gross sliding: Coulomb, displacement held at the limit
+    const double inv_s = 1.0 / std::sqrt(s2);
+    const Vec3 t = inv_s * d;
+    const double inv_smax = 1.0 / s_max;
+    const double q = s2 * inv_s * inv_smax;  // s / s_max
+    if (q >= 1.0) {  // gross sliding: Coulomb, displacement held at the limit
       h.disp = s_max * t;
       return f_max * t;
     }
     h.disp = d;
-    const double r = 1.0 - s / s_max;
-    const double f_el = f_max * (1.0 - r * std::sqrt(r));
-    const double c = p.c_t * std::sqrt(6.0 * p.mu * g.m_eff * nf.elastic * std::sqrt(r) / s_max);
+    const double r = 1.0 - q;
+    const double sr = std::sqrt(r);
+    const double f_el = f_max * (1.0 - r * sr);
+    const double c = p.c_t * std::sqrt(6.0 * p.mu * g.m_eff * nf.elastic * sr * inv_smax);
     Vec3 f = f_el * t + c * g.v_t;
     const double fn2 = norm2(f);
     if (fn2 > f_max * f_max) f *= f_max / std::sqrt(fn2);
     return f;
-  }
-};
+  }};
 
 /// Linear-history Mindlin law (Mindlin 1949; as in LAMMPS `tangential mindlin` and EDEM's
 /// Hertz-Mindlin): k_t = 8 G* a, a = sqrt(R* d_n); f = k_t s + gamma_t v_t with
 /// gamma_t = 2 sqrt(5/6) beta sqrt(k_t m_ij), beta = -ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992
-/// form), capped at mu_s |f_n| (total normal force), the spring rescaled to match (LAMMPS does the same).
+/// form), capped at mu_s |f_n| (total normal force). While sliding the spring alone carries the
+/// capped force (d = f / k_t, as LIGGGHTS does): keeping the dashpot's share in it, as LAMMPS does,
+/// stretches the spring backwards when gamma |v_t| exceeds the cap early in a contact, and as k_t
+/// grows with the contact radius that spring then pushes along the slip (friction doing work).
 struct MindlinTangential {
   static constexpr std::string_view name = "mindlin";
   using History = TangentialHistory;
@@ -102,7 +114,7 @@ struct MindlinTangential {
     const double l = std::log(m.restitution);
     return {m.G_star, m.friction, l == 0.0 ? 0.0 : -l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi)};
   }
-  Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
     const double k_t = 8.0 * p.G_star * nf.contact_radius;
     const double gamma = 2.0 * 0.9128709291752769 * p.beta * std::sqrt(k_t * g.m_eff);  // 2 sqrt(5/6)
     Vec3 d = detail::advance_displacement(h.disp, g);
@@ -111,7 +123,7 @@ struct MindlinTangential {
     const double f2 = norm2(f);
     if (f2 > f_max * f_max) {
       f *= (f2 > 0 ? f_max / std::sqrt(f2) : 0.0);
-      d = k_t > 0 ? (1.0 / k_t) * (f - gamma * g.v_t) : Vec3{};
+      d = k_t > 0 ? (1.0 / k_t) * f : Vec3{};
     }
     h.disp = d;
     return f;

@@ -49,6 +49,7 @@ class Particles<type_list<Extra...>> {
   std::vector<Vec3> torque;     ///< torque, N m
   std::vector<double> radius;   ///< m
   std::vector<double> inv_mass; ///< 1/kg; 0 for a frozen particle (it never moves)
+  std::vector<double> inv_inertia; ///< 1/(kg m^2), 1/I = 2.5/(m R^2); 0 when frozen
   std::vector<double> mass;     ///< kg (also for frozen particles)
   std::vector<std::uint32_t> material;
   std::vector<std::uint64_t> id;
@@ -77,6 +78,7 @@ class Particles<type_list<Extra...>> {
     x.push_back(pos); v.push_back(vel); w.push_back(omega);
     f.push_back({}); torque.push_back({});
     radius.push_back(r); mass.push_back(m); inv_mass.push_back(frozen ? 0.0 : 1.0 / m);
+    inv_inertia.push_back(frozen ? 0.0 : 2.5 / (m * r * r));
     material.push_back(mat); id.push_back(ident);
     std::apply([](auto&... a) { (a.emplace_back(), ...); }, extra_);
     return size() - 1;
@@ -103,13 +105,13 @@ class Particles<type_list<Extra...>> {
   /// Visit every array (core and extra) with one generic callable.
   template <class Fn>
   void for_each_array(Fn&& fn) {
-    fn(x); fn(v); fn(w); fn(f); fn(torque); fn(radius); fn(inv_mass); fn(mass); fn(material); fn(id);
+    fn(x); fn(v); fn(w); fn(f); fn(torque); fn(radius); fn(inv_mass); fn(inv_inertia); fn(mass); fn(material); fn(id);
     std::apply([&fn](auto&... a) { (fn(a), ...); }, extra_);
   }
 
   /// Bytes of particle data per particle (for the memory-bandwidth floor of the benchmarks).
   static constexpr std::size_t bytes_per_particle() {
-    return 5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) + sizeof(std::uint64_t) +
+    return 5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(std::uint32_t) + sizeof(std::uint64_t) +
            (0 + ... + sizeof(typename Extra::value_type));
   }
 

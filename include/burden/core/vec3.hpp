@@ -3,6 +3,14 @@
 #pragma once
 #include <cmath>
 
+/// Force inlining of the small per-contact kernels into the pair loop (a call per contact would
+/// spill the contact state to memory).
+#if defined(__GNUC__) || defined(__clang__)
+#define BURDEN_INLINE inline __attribute__((always_inline))
+#else
+#define BURDEN_INLINE inline
+#endif
+
 namespace burden {
 
 /// Plain 3-vector of doubles. Trivially copyable and constexpr so kernels stay pure functions on

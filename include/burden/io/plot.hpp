@@ -43,6 +43,10 @@ inline std::string tidy_exponent(std::string s) {
   const auto e = s.find('e');
   if (e == std::string::npos) return s;
   std::string mant = s.substr(0, e), ex = s.substr(e + 1);
+  if (mant.find('.') != std::string::npos) {  // "3.0" -> "3", "2.50" -> "2.5"
+    while (mant.back() == '0') mant.pop_back();
+    if (mant.back() == '.') mant.pop_back();
+  }
   std::string sign;
   if (!ex.empty() && (ex[0] == '+' || ex[0] == '-')) {
     if (ex[0] == '-') sign = "-";
@@ -59,12 +63,19 @@ inline double nice_step(double span, int target) {
   return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
 }
 
+/// Label for a linear tick: fixed decimals set by the step (0.0, 0.2, ... 1.0) for moderate
+/// values, exponent notation with the step's precision otherwise.
 inline std::string tick_label(double v, double step) {
-  if (std::abs(v) < 1e-9 * step) return "0";
+  if (std::abs(v) < 1e-9 * step) v = 0;  // no "-0.0" from round-off
+  const int sd = static_cast<int>(std::floor(std::log10(step) + 1e-9));
   const double big = std::abs(v);
-  const int digits = std::clamp(static_cast<int>(std::ceil(std::log10(big / step + 0.5))) + 1, 1, 12);
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  char buf[48];
+  if (big == 0 || (big >= 1e-4 && big < 1e6 && sd >= -6)) {
+    std::snprintf(buf, sizeof buf, "%.*f", std::max(0, -sd), v);
+    return buf;
+  }
+  const int digits = std::clamp(static_cast<int>(std::floor(std::log10(big) + 1e-9)) - sd + 1, 1, 15);
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
   return tidy_exponent(buf);
 }
 

@@ -138,19 +138,6 @@ inline std::vector<std::uint8_t> zlib_stored(const std::vector<std::uint8_t>& ra
   return z;
 }
 
-inline std::vector<std::uint8_t> zlib_compress(const std::vector<std::uint8_t>& raw) {
-#ifdef BURDEN_WITH_ZLIB
-  uLongf n = compressBound(static_cast<uLong>(raw.size()));
-  std::vector<std::uint8_t> z(n);
-  if (compress2(z.data(), &n, raw.data(), static_cast<uLong>(raw.size()), 6) != Z_OK)
-    throw std::runtime_error("burden::io::write_png: zlib compress2 failed");
-  z.resize(n);
-  return z;
-#else
-  return zlib_stored(raw);
-#endif
-}
-
 inline void put_chunk(std::vector<std::uint8_t>& out, const char type[4],
                       const std::vector<std::uint8_t>& data) {
   put_u32be(out, static_cast<std::uint32_t>(data.size()));
@@ -161,10 +148,10 @@ inline void put_chunk(std::vector<std::uint8_t>& out, const char type[4],
   put_u32be(out, crc32(out.data() + start, out.size() - start));
 }
 
-}  // namespace detail
-
-/// The complete PNG file (8-bit truecolour, no interlace, filter 0 on every row) as bytes.
-inline std::vector<std::uint8_t> encode_png(const Image& img) {
+/// Build the PNG (8-bit truecolour, no interlace, filter 0 on every row) with `deflate` turning
+/// the raw scanlines into a zlib stream.
+template <class Deflate>
+std::vector<std::uint8_t> encode_png_with(const Image& img, Deflate&& deflate) {
   if (img.width() <= 0 || img.height() <= 0)
     throw std::invalid_argument("burden::io::encode_png: PNG needs a non-empty image");
   const auto w = static_cast<std::size_t>(img.width());
@@ -182,13 +169,44 @@ inline std::vector<std::uint8_t> encode_png(const Image& img) {
   }
   std::vector<std::uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   std::vector<std::uint8_t> ihdr;
-  detail::put_u32be(ihdr, static_cast<std::uint32_t>(w));
-  detail::put_u32be(ihdr, static_cast<std::uint32_t>(h));
+  put_u32be(ihdr, static_cast<std::uint32_t>(w));
+  put_u32be(ihdr, static_cast<std::uint32_t>(h));
   ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // bit depth 8, colour type RGB, deflate, filter, no interlace
-  detail::put_chunk(out, "IHDR", ihdr);
-  detail::put_chunk(out, "IDAT", detail::zlib_compress(raw));
-  detail::put_chunk(out, "IEND", {});
+  put_chunk(out, "IHDR", ihdr);
+  put_chunk(out, "IDAT", deflate(raw));
+  put_chunk(out, "IEND", {});
   return out;
+}
+
+}  // namespace detail
+
+/// The PNG file as bytes, uncompressed (deflate stored blocks); always available.
+inline std::vector<std::uint8_t> encode_png_stored(const Image& img) {
+  return detail::encode_png_with(img, detail::zlib_stored);
+}
+
+#ifdef BURDEN_WITH_ZLIB
+/// The PNG file as bytes, compressed by zlib at `level` (0..9).
+inline std::vector<std::uint8_t> encode_png_zlib(const Image& img, int level = 6) {
+  return detail::encode_png_with(img, [level](const std::vector<std::uint8_t>& raw) {
+    uLongf n = compressBound(static_cast<uLong>(raw.size()));
+    std::vector<std::uint8_t> z(n);
+    if (compress2(z.data(), &n, raw.data(), static_cast<uLong>(raw.size()), level) != Z_OK)
+      throw std::runtime_error("burden::io::encode_png_zlib: zlib compress2 failed");
+    z.resize(n);
+    return z;
+  });
+}
+#endif
+
+/// The PNG file as bytes: zlib-compressed when BURDEN_WITH_ZLIB is defined, else stored. (Define
+/// it the same way in every translation unit of a program.)
+inline std::vector<std::uint8_t> encode_png(const Image& img) {
+#ifdef BURDEN_WITH_ZLIB
+  return encode_png_zlib(img);
+#else
+  return encode_png_stored(img);
+#endif
 }
 
 /// Write img as a PNG file; throws std::runtime_error naming the path when it cannot be written.
