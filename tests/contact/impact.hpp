@@ -49,11 +49,16 @@ struct ImpactMeasure {
   double ke_max_rel_change = 0;
 };
 
+struct NoHook {
+  template <class S>
+  void operator()(const S&) const {}
+};
+
 /// Runs `solver` (bodies already added; body 0 is the first particle by id) until the signed
-/// overlap, given by overlap(solver), has been positive and is negative again. Throws if the
-/// contact never starts or never ends within max_steps.
-template <class S, class Overlap>
-ImpactMeasure run_impact(S& solver, Overlap overlap, std::uint64_t max_steps = 2000000) {
+/// overlap, given by overlap(solver), has been positive and is negative again; on_contact_step(solver)
+/// is called after each step in contact. Throws if the contact never starts or never ends.
+template <class S, class Overlap, class Hook = NoHook>
+ImpactMeasure run_impact(S& solver, Overlap overlap, std::uint64_t max_steps = 2000000, Hook on_contact_step = {}) {
   ImpactMeasure m;
   solver.prepare();
   double t_prev = solver.time(), d_prev = overlap(solver);
@@ -65,6 +70,7 @@ ImpactMeasure run_impact(S& solver, Overlap overlap, std::uint64_t max_steps = 2
     if (d > 0) {
       if (t_in < 0) t_in = t_prev + (t - t_prev) * (-d_prev) / (d - d_prev);
       ++m.contact_steps;
+      on_contact_step(solver);
       m.max_overlap = std::max(m.max_overlap, d);
       const auto& p = solver.particles();
       for (std::size_t i = 0; i < p.size(); ++i)
