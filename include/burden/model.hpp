@@ -40,8 +40,8 @@ struct ModelTraits {
   using drag = typename detail::drag_of<M>::type;
   using fields = join_t<fields_of_t<contact>, fields_of_t<heat>, fields_of_t<drag>, typename detail::extra_of<M>::type>;
   using particles = Particles<fields>;
-  static constexpr bool has_heat = !std::is_same_v<heat, heat::None>;
-  static constexpr bool has_gas = !std::is_same_v<drag, drag::None>;
+  static constexpr bool has_heat = !std::is_same_v<heat, ::burden::heat::None>;
+  static constexpr bool has_gas = !std::is_same_v<drag, ::burden::drag::None>;
 };
 
 }  // namespace burden

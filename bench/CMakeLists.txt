@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+find_package(benchmark REQUIRED)
+
+function(burden_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE burden::burden burden_warnings benchmark::benchmark)
+  if(TARGET burden::openmp)
+    target_link_libraries(${name} PRIVATE burden::openmp)
+  endif()
+endfunction()
+
+burden_bench(bench_kernels kernels.cpp)
+burden_bench(bench_slot_bed slot_bed.cpp)

@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# Example drivers: small mains with a command-line interface (CLI11), writing VTK, CSV and PNG.
+find_package(CLI11 CONFIG QUIET)
+find_package(ZLIB QUIET)
+
+function(burden_example name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE burden::burden burden_warnings)
+  if(TARGET burden::openmp)
+    target_link_libraries(${name} PRIVATE burden::openmp)
+  endif()
+  if(TARGET CLI11::CLI11)
+    target_link_libraries(${name} PRIVATE CLI11::CLI11)
+  endif()
+  if(ZLIB_FOUND)
+    target_link_libraries(${name} PRIVATE ZLIB::ZLIB)
+    target_compile_definitions(${name} PRIVATE BURDEN_WITH_ZLIB=1)
+  endif()
+endfunction()
+
+if(NOT TARGET CLI11::CLI11)
+  message(WARNING "CLI11 not found (Debian: libcli11-dev): the examples are not built")
+  return()
+endif()
+burden_example(rs_slot rs_slot.cpp)
