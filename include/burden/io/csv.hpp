@@ -47,7 +47,10 @@ class CsvWriter {
       throw std::invalid_argument("burden::io::CsvWriter: row of " + std::to_string(values.size()) +
                                   " fields for " + std::to_string(columns_) + " columns in '" + path_ + "'");
     std::string line;
-    for (std::size_t k = 0; k < values.size(); ++k) line += (k ? "," : "") + field(values[k]);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (k) line += ',';
+      line += field(values[k]);
+    }
     f_ << line << '\n';
     return *this;
   }

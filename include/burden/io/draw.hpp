@@ -59,9 +59,28 @@ inline void draw_line(Image& img, double xa, double ya, double xb, double yb, do
   if (img.width() == 0 || img.height() == 0) return;
   if (!std::isfinite(xa) || !std::isfinite(ya) || !std::isfinite(xb) || !std::isfinite(yb)) return;
   const double h = 0.5 * std::max(width, 0.0);
-  if (std::max(xa, xb) + h + 1 < 0 || std::max(ya, yb) + h + 1 < 0 ||
-      std::min(xa, xb) - h - 1 > img.width() || std::min(ya, yb) - h - 1 > img.height())
-    return;
+  // Clip to the image grown by the half width (Liang-Barsky), so a plane's trace or any very long
+  // line costs no more than one across the picture and its squared length cannot overflow.
+  {
+    const double m = h + 2, dx = xb - xa, dy = yb - ya;
+    double t0 = 0, t1 = 1;
+    const double pq[4][2] = {{-dx, xa + m}, {dx, img.width() + m - xa}, {-dy, ya + m}, {dy, img.height() + m - ya}};
+    for (const auto& e : pq) {
+      if (e[0] == 0) {
+        if (e[1] < 0) return;  // parallel to this edge and outside it
+      } else {
+        const double t = e[1] / e[0];
+        if (e[0] < 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+      }
+    }
+    if (t0 > t1) return;
+    const double ax = xa, ay = ya;
+    xa = ax + t0 * dx;
+    ya = ay + t0 * dy;
+    xb = ax + t1 * dx;
+    yb = ay + t1 * dy;
+  }
   const double ex = xb - xa, ey = yb - ya, l2 = ex * ex + ey * ey;
   const double W = img.width(), H = img.height();  // clamp in double: no int overflow on long lines
   const int x0 = static_cast<int>(std::clamp(std::floor(std::min(xa, xb) - h - 1), 0.0, W));
