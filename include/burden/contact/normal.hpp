@@ -94,4 +94,44 @@ struct LinearSpringDashpot {
   }
 };
 
+/// LAMMPS's `gran/hertz/history` normal law (LAMMPS pair_gran_hertz_history; Brilliantov et al.
+/// 1996, Silbert et al. 2001): both spring and dashpot scaled by a = sqrt(R* d),
+///   f = a (k_n d - m_ij gamma_n v_n),
+/// here clamped at zero like every burden normal law. k_n (N/m^1.5 in effect) and gamma_n (1/(s m^0.5))
+/// are properties of the law, as in LAMMPS; materials only set friction. For racing LAMMPS on its
+/// own benchmark and for comparing results with it.
+struct HertzScaledSpring {
+  static constexpr std::string_view name = "hertz_scaled_spring";
+  double stiffness = 2e5;  ///< k_n
+  double damping = 50;     ///< gamma_n
+  struct Pair {
+    double k_n, gamma_n;
+  };
+  Pair pair(const MaterialPair&) const {
+    require("HertzScaledSpring.stiffness", stiffness, Range::positive());
+    require("HertzScaledSpring.damping", damping, Range::non_negative());
+    return {stiffness, damping};
+  }
+  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
+    const double a = std::sqrt(g.r_eff * g.overlap);
+    const double elastic = a * p.k_n * g.overlap;
+    const double total = elastic - a * g.m_eff * p.gamma_n * g.v_n;
+    return {elastic, total > 0 ? total : 0.0, a};
+  }
+  double potential(const Pair& p, const Geometry& g) const noexcept {
+    return 0.4 * p.k_n * std::sqrt(g.r_eff * g.overlap) * g.overlap * g.overlap;
+  }
+  double contact_time(const Pair& p, double m_eff, double r_eff, double v) const {
+    const HertzDamped h;
+    return h.contact_time({0.75 * p.k_n, 0.0}, m_eff, r_eff, v);  // E* = 3/4 k_n
+  }
+  double max_stable_dt(const Pair& p, double m_eff, double r_eff, double v) const {
+    const double d = HertzDamped::max_overlap({0.75 * p.k_n, 0.0}, m_eff, r_eff, v);
+    const double a = std::sqrt(r_eff * d);
+    const double omega = std::sqrt(1.5 * p.k_n * a / m_eff);
+    const double zeta = a * p.gamma_n / (2.0 * omega);
+    return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+  }
+};
+
 }  // namespace burden::contact

@@ -130,4 +130,37 @@ struct MindlinTangential {
   }
 };
 
+/// LAMMPS's `gran/*/history` tangential law: a linear spring on the accumulated displacement,
+/// k_t s (times a = sqrt(R* d) when `hertz_scaled`, as gran/hertz/history does), no tangential
+/// dashpot (LAMMPS `dampflag 0`), capped at mu_s |f_n| with the spring rescaled to match.
+struct LinearHistoryTangential {
+  static constexpr std::string_view name = "linear_history";
+  using History = TangentialHistory;
+  double stiffness = 2e5 * 2.0 / 7.0;  ///< k_t (LAMMPS default 2/7 k_n)
+  bool hertz_scaled = true;
+
+  struct Pair {
+    double k_t, mu;
+    bool scaled;
+  };
+  Pair pair(const MaterialPair& m) const {
+    require("LinearHistoryTangential.stiffness", stiffness, Range::positive());
+    return {stiffness, m.friction, hertz_scaled};
+  }
+  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+    const double k = p.scaled ? p.k_t * nf.contact_radius : p.k_t;
+    Vec3 d = detail::advance_displacement(h.disp, g);
+    Vec3 f = k * d;
+    const double f_max = p.mu * nf.total;
+    const double f2 = norm2(f);
+    if (f2 > f_max * f_max) {
+      const double s = f2 > 0 ? f_max / std::sqrt(f2) : 0.0;
+      f *= s;
+      d *= s;
+    }
+    h.disp = d;
+    return f;
+  }
+};
+
 }  // namespace burden::contact
