@@ -16,6 +16,7 @@
 #include <iostream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -109,10 +110,15 @@ class Solver {
       require("particle.w", s.w[k], Range::finite(), "rad/s");
     }
     materials_.check_index(s.material);
-    if (!settings_.box.inside(s.x))
-      throw ParameterError("particle.x", "parameter 'particle.x' = (" + std::to_string(s.x.x) + ", " +
-                                             std::to_string(s.x.y) + ", " + std::to_string(s.x.z) +
-                                             ") m is outside the domain box along a bounded axis");
+    for (int k = 0; k < 3; ++k)
+      if (!settings_.box.periodic[k] && !(s.x[k] >= settings_.box.lo[k] && s.x[k] <= settings_.box.hi[k])) {
+        static const char* axis[3] = {"x", "y", "z"};
+        std::ostringstream msg;
+        msg << "parameter 'particle.x' = (" << s.x.x << ", " << s.x.y << ", " << s.x.z
+            << ") m is outside the domain box along the bounded axis " << axis[k] << "; allowed: ["
+            << settings_.box.lo[k] << ", " << settings_.box.hi[k] << "] m along " << axis[k];
+        throw ParameterError("particle.x", msg.str());
+      }
     const Material& m = materials_[s.material];
     const double mass = m.density * 4.0 / 3.0 * 3.141592653589793 * s.radius * s.radius * s.radius;
     const std::uint64_t id = next_id_++;
