@@ -479,23 +479,7 @@ class Solver {
       g.v_t = g.v_rel - g.v_n * g.n;
       g.w_rel = wi - wj;
       g.dt = dt;
-      contact::Result res;
-      if (p_.id[j] < p_.id[i]) [[unlikely]] {
-        // The history of a pair is kept as seen from its lower id (its i side); the slots may
-        // have been sorted or swapped since the pair was first seen, so evaluate from that side
-        // and turn the result round: n, v_rel, v_t and w_rel change sign, v_n does not.
-        g.n = -g.n;
-        g.v_rel = -g.v_rel;
-        g.v_t = -g.v_t;
-        g.w_rel = -g.w_rel;
-        res = law_(row[p_.material[j]], g, lists_.history[k]);
-        res.force = -res.force;
-        res.tangential = -res.tangential;
-        res.torque = -res.torque;
-        g.n = -g.n;
-      } else {
-        res = law_(row[p_.material[j]], g, lists_.history[k]);
-      }
+      const contact::Result res = law_(row[p_.material[j]], g, lists_.history[k]);
       fi += res.force;
       F[j] -= res.force;
       const Vec3 arm = cross(g.n, res.tangential);

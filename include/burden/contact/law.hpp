@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 
 #include "cohesion.hpp"
 #include "geometry.hpp"
@@ -34,6 +35,7 @@ concept TangentialLaw = std::copy_constructible<L> &&
   { L::name } -> std::convertible_to<std::string_view>;
   { law.pair(mp) } -> std::same_as<typename L::Pair>;
   { law(p, g, nf, h) } -> std::same_as<Vec3>;
+  { std::as_const(h).flipped() } -> std::same_as<typename L::History>;  // the pair seen from j
 };
 template <class L>
 concept RollingLaw = TangentialLaw<L>;
@@ -54,6 +56,7 @@ template <class T, class R>
 struct JoinedHistory {
   [[no_unique_address]] T tangential{};
   [[no_unique_address]] R rolling{};
+  constexpr JoinedHistory flipped() const noexcept { return {tangential.flipped(), rolling.flipped()}; }
 };
 
 /// A composed contact law. Value type: holds the laws' own parameters (a linear stiffness, a

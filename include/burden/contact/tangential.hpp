@@ -14,11 +14,18 @@
 
 namespace burden::contact {
 
-struct NoHistory {};
+/// Histories say how they look from the other particle of the pair (flipped()): the neighbour
+/// list stores each pair once, seen from one side, and the side can change when particles are
+/// sorted or removed.
+struct NoHistory {
+  constexpr NoHistory flipped() const noexcept { return {}; }
+};
 
-/// Tangential displacement history kept for each contact (24 bytes).
+/// Tangential displacement history kept for each contact (24 bytes). Seen from the other
+/// particle the displacement points the other way.
 struct TangentialHistory {
   Vec3 disp;
+  constexpr TangentialHistory flipped() const noexcept { return {-disp}; }
 };
 
 namespace detail {

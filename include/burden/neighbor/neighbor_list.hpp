@@ -2,7 +2,8 @@
 // burden: Verlet neighbour lists (particle pairs and particle-wall pairs) with contact history.
 // Lists hold every pair closer than the sum of radii plus a skin; they are rebuilt only when some
 // particle has moved more than half the skin. History is keyed by the particles' permanent ids, so
-// it survives rebuilds, sorting, insertion and removal. SI units (m).
+// it survives rebuilds, sorting, insertion and removal: a pair's history is always kept as seen
+// from its lower slot i (flipped when the slots' order and the ids' order disagree). SI units (m).
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -131,7 +132,11 @@ class NeighborList {
     const std::size_t n = std::min(offset.empty() ? 0 : offset.size() - 1, slot_id_.size());
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k)
-        if (!is_zero(history[k])) pairs.push_back({key(slot_id_[i], slot_id_[partner[k]]), history[k]});
+        if (!is_zero(history[k])) {
+          // stored as seen from the lower id
+          const bool ordered = slot_id_[i] < slot_id_[partner[k]];
+          pairs.push_back({key(slot_id_[i], slot_id_[partner[k]]), ordered ? history[k] : history[k].flipped()});
+        }
     for (std::size_t k = 0; k < wall_particle.size(); ++k)
       if (!is_zero(wall_history[k])) wl.push_back({Key{slot_id_[wall_particle[k]], wall_index[k]}, wall_history[k]});
     std::sort(pairs.begin(), pairs.end(), [](auto& a, auto& b) { return a.first < b.first; });
@@ -149,7 +154,10 @@ class NeighborList {
       const std::size_t n = offset.size() - 1;
       for (std::size_t i = 0; i < n; ++i)
         for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k)
-          if (const History* h = find(pairs, key(id[i], id[partner[k]]))) { history[k] = *h; ++carried_; }
+          if (const History* h = find(pairs, key(id[i], id[partner[k]]))) {
+            history[k] = id[i] < id[partner[k]] ? *h : h->flipped();  // now seen from slot i
+            ++carried_;
+          }
     }
     if (!wl.empty())
       for (std::size_t k = 0; k < wall_particle.size(); ++k)
