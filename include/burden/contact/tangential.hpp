@@ -36,8 +36,10 @@ BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
   if (dn != 0.0) {
     const double len2 = norm2(d);
     d -= dn * g.n;
-    // the rotation per step is tiny: rescale only when it changes the length beyond round-off
-    if (dn * dn > 1e-14 * len2) {
+    // The contact plane turns by a tiny angle theta per step, and projecting shortens the
+    // displacement by theta^2/2: restore the length only where that exceeds 5e-11 (theta > 1e-5),
+    // which keeps the length to 1e-7 over a 2,000-step contact at the cost of a rare sqrt.
+    if (dn * dn > 1e-10 * len2) {
       const double proj2 = norm2(d);
       if (proj2 > 0.0) d *= std::sqrt(len2 / proj2);
     }
