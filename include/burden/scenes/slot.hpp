@@ -239,8 +239,9 @@ class ScrewDischarge {
 };
 
 /// Charges particles again on the burden surface: at a random x across the slot, a random depth,
-/// just above the highest sphere within one diameter of that x (so a charged sphere never lands
-/// inside the bed), at rest. Reproducible from its seed.
+/// at rest, dropped straight down onto the heap: just above the first sphere it would touch
+/// coming down (spheres within one diameter of (x, z), periodic in z), so a charged sphere never
+/// lands inside the bed nor on another charged one in mid-air. Reproducible from its seed.
 class TopCharger {
  public:
   TopCharger(const SlotGeometry& g, std::uint64_t seed) : g_(g), rng_(seed) {}
@@ -253,28 +254,49 @@ class TopCharger {
     double dmax = 0;
     for (double r : p.radius) dmax = std::max(dmax, 2 * r);
     for (const auto& r : removed) dmax = std::max(dmax, 2 * r.radius);
+    // columns in x and z at least one diameter wide: a sphere's possible contacts lie in the 3 x 3
+    // columns around its own
     const int nc = std::max(1, static_cast<int>(g_.width / dmax));
+    const int nz = std::max(1, static_cast<int>(g_.depth / dmax));
     const double cw = g_.width / nc;
-    std::vector<double> top(static_cast<std::size_t>(nc), 0.0);
+    struct Placed { double x, y, z, r; };
+    std::vector<std::vector<Placed>> col(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nz));
+    auto cx_of = [&](double x) { return std::clamp(static_cast<int>(std::floor(x / cw)), 0, nc - 1); };
+    auto cz_of = [&](double z) {
+      const double zw = z - g_.depth * std::floor(z / g_.depth);
+      return std::clamp(static_cast<int>(zw / g_.depth * nz), 0, nz - 1);
+    };
+    double y_top = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const int c = std::clamp(static_cast<int>(p.x[i].x / cw), 0, nc - 1);
-      top[c] = std::max(top[c], p.x[i].y + p.radius[i]);
+      col[static_cast<std::size_t>(cz_of(p.x[i].z) * nc + cx_of(p.x[i].x))].push_back(
+          {p.x[i].x, p.x[i].y, p.x[i].z, p.radius[i]});
+      y_top = std::max(y_top, p.x[i].y + p.radius[i]);
     }
     for (const auto& r : removed) {
-      const double y_guess = *std::max_element(top.begin(), top.end());
-      const auto [xl, xr] = g_.walls_at(std::min(y_guess, g_.top()));
+      const auto [xl, xr] = g_.walls_at(std::min(y_top, g_.top()));
       const double x = rng_.uniform(xl + r.radius * 1.05, xr - r.radius * 1.05);
       const double z = rng_.uniform(0.0, g_.depth);
-      const int c = std::clamp(static_cast<int>(x / cw), 0, nc - 1);
-      double y = top[c];
-      if (c > 0) y = std::max(y, top[c - 1]);
-      if (c + 1 < nc) y = std::max(y, top[c + 1]);
-      y += r.radius * 1.05;
+      const int cx = cx_of(x), cz = cz_of(z);
+      double y = 0;  // the floor
+      for (int dz = -1; dz <= 1; ++dz) {
+        if (dz > -1 && dz - (-1) >= nz) break;  // fewer than 3 z columns: each once
+        const int jz = ((cz + dz) % nz + nz) % nz;
+        for (int jx = std::max(0, cx - 1); jx <= std::min(nc - 1, cx + 1); ++jx)
+          for (const Placed& q : col[static_cast<std::size_t>(jz * nc + jx)]) {
+            double dzq = q.z - z;
+            dzq -= g_.depth * std::nearbyint(dzq / g_.depth);
+            const double h2 = (q.x - x) * (q.x - x) + dzq * dzq, rs = q.r + r.radius;
+            if (h2 < rs * rs) y = std::max(y, q.y + std::sqrt(rs * rs - h2));
+          }
+      }
+      y += r.radius * 0.05;
+      if (y < r.radius * 1.05) y = r.radius * 1.05;
       if (y > g_.top() - r.radius)
         throw ParameterError("slot.headroom", "parameter 'slot.headroom' = " + std::to_string(g_.headroom) +
                                                   " m is too small to charge on top of the bed; allowed: more");
       const std::uint64_t id = solver.add_particle({{x, y, z}, r.radius, r.material, {}, {}, false});
-      top[c] = y + r.radius;
+      col[static_cast<std::size_t>(cz * nc + cx)].push_back({x, y, z, r.radius});
+      y_top = std::max(y_top, y + r.radius);
       on_added(id, r);
     }
   }
