@@ -162,29 +162,44 @@ class Solver {
 
   void step() {
     if (!prepared_) prepare();
-    const double h = 0.5 * settings_.dt;
+    const double h = 0.5 * settings_.dt, dt = settings_.dt;
     const Vec3 g = settings_.gravity;
-    const std::size_t n = p_.size();
-    for (std::size_t i = 0; i < n; ++i) {  // half kick + drift
+    const long n = static_cast<long>(p_.size());
+    const bool par = threaded();
+    // half kick + drift, and the largest displacement since the last list build
+    const auto& x0 = lists_.build_positions();
+    const bool same = x0.size() == p_.size();
+    const PeriodicImage image(settings_.box);
+    double disp2 = 0.0;
+#if BURDEN_OMP
+#pragma omp parallel for schedule(static) reduction(max : disp2) if (par) num_threads(threads_used())
+#endif
+    for (long i = 0; i < n; ++i) {
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
       p_.v[i] += h * (im * p_.f[i] + g);
       p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-      p_.x[i] += settings_.dt * p_.v[i];
+      p_.x[i] += dt * p_.v[i];
+      if (same) disp2 = std::max(disp2, norm2(image(p_.x[i] - x0[i])));
     }
-    if (dirty_ || lists_.needs_rebuild(settings_.box, p_.x, skin_)) rebuild();
+    // two particles each moving half a skin could just touch: rebuild before that
+    if (dirty_ || !same || disp2 > 0.25 * skin_ * skin_) rebuild();
     compute_forces();
-    std::size_t bad = n;
-    for (std::size_t i = 0; i < n; ++i) {  // second half kick
+    long bad = n;
+#if BURDEN_OMP
+#pragma omp parallel for schedule(static) reduction(min : bad) if (par) num_threads(threads_used())
+#endif
+    for (long i = 0; i < n; ++i) {  // second half kick
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
       p_.v[i] += h * (im * p_.f[i] + g);
       p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-      if (!(isfinite(p_.v[i]) && isfinite(p_.x[i]) && isfinite(p_.w[i])) && bad == n) bad = i;
+      if (!(isfinite(p_.v[i]) && isfinite(p_.x[i]) && isfinite(p_.w[i]))) bad = std::min(bad, i);
     }
+    (void)par;
     ++step_;
     time_ += settings_.dt;
-    if (bad != n) fail(bad);
+    if (bad != n) fail(static_cast<std::size_t>(bad));
     if (settings_.keep_state_every && step_ % settings_.keep_state_every == 0) keep_good_state();
   }
 
@@ -281,6 +296,9 @@ class Solver {
     double time;
     std::uint64_t step;
   };
+
+  /// The threaded paths pay off only for enough particles.
+  bool threaded() const noexcept { return threads_used() > 1 && p_.size() >= 2048; }
 
   int threads_used() const noexcept {
 #if BURDEN_OMP
@@ -536,7 +554,7 @@ class Solver {
     const std::size_t n = p_.size();
     stats_ = {};
     const int nt = threads_used();
-    if (nt <= 1 || n < 2048) {
+    if (!threaded()) {
       for (std::size_t i = 0; i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
       for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, p_.f.data(), p_.torque.data(), stats_);
     } else {

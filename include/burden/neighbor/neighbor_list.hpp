@@ -118,6 +118,9 @@ class NeighborList {
     ++builds_;
   }
 
+  /// Positions at the last build (the reference of the displacement check).
+  const std::vector<Vec3>& build_positions() const noexcept { return x_build_; }
+
   /// Number of history entries carried over by the last build (for tests and diagnostics).
   std::size_t carried_over() const noexcept { return carried_; }
 
