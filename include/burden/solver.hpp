@@ -484,9 +484,10 @@ class Solver {
         continue;
       }
       contact::Geometry g;
-      const double inv_dist = 1.0 / std::sqrt(d2);
-      g.overlap = rs - d2 * inv_dist;
-      g.n = inv_dist * d;
+      // the contact's arithmetic is one long chain of sqrt and div: keep divisions off it
+      const double dist = std::sqrt(d2);
+      g.overlap = rs - dist;
+      g.n = (1.0 / dist) * d;
       const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
       g.r_eff = ri * rj / rs;
       g.m_eff = 1.0 / (imi + p_.inv_mass[j]);

@@ -86,10 +86,10 @@ struct ThesisTangential {
       h.disp = d;
       return {};
     }
-    const double inv_s = 1.0 / std::sqrt(s2);
-    const Vec3 t = inv_s * d;
-    const double inv_smax = 1.0 / s_max;
-    const double q = s2 * inv_s * inv_smax;  // s / s_max
+    const double s = std::sqrt(s2);
+    const double inv_smax = 1.0 / s_max;  // off the critical path: s_max is known early
+    const double q = s * inv_smax;        // s / s_max
+    const Vec3 t = (1.0 / s) * d;
     if (q >= 1.0) {  // gross sliding: Coulomb, displacement held at the limit
       h.disp = s_max * t;
       return f_max * t;

@@ -31,6 +31,11 @@ class CellGrid {
       cell *= 1.26;  // about doubles the cell volume
     }
     for (int k = 0; k < 3; ++k) inv_size_[k] = n_[k] / box.length(k);
+    // Number cells with the axis of fewest cells running fastest: sorting particles in cell order
+    // then keeps every neighbour within a few slabs of cells in memory (the slot's 3-4 cells of
+    // depth fastest, then its width, then its height), not a whole x-y layer away.
+    order_ = {0, 1, 2};
+    std::sort(order_.begin(), order_.end(), [this](int a, int b) { return n_[a] > n_[b]; });
     const std::size_t ncell = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
     start_.assign(ncell + 1, 0);
     cell_of_.resize(x.size());
@@ -63,7 +68,7 @@ class CellGrid {
     return c;
   }
   std::uint32_t index(const std::array<int, 3>& c) const noexcept {
-    return static_cast<std::uint32_t>((c[2] * n_[1] + c[1]) * n_[0] + c[0]);
+    return static_cast<std::uint32_t>((c[order_[0]] * n_[order_[1]] + c[order_[1]]) * n_[order_[2]] + c[order_[2]]);
   }
 
   /// Call fn(j) for every particle j in the cells around cell coordinate c.
@@ -99,6 +104,7 @@ class CellGrid {
   }
   Box box_;
   std::array<int, 3> n_{1, 1, 1};
+  std::array<int, 3> order_{2, 1, 0};  ///< axes from slowest to fastest in the cell numbering
   std::array<double, 3> inv_size_{1, 1, 1};
   std::array<std::vector<int>, 3> offsets_;
   std::vector<std::uint32_t> start_, items_, cell_of_;
