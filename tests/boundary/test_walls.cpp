@@ -114,14 +114,10 @@ TEST_CASE("a sphere resting exactly on the shared vertex of two collinear segmen
   CHECK(r.y == Approx(ref.y).epsilon(1e-9));
 }
 
-// KNOWN BUG (reported, not fixed: the fix needs neighbor_list.hpp, not ours). A sphere whose
-// centre projects just before the shared vertex onto the first segment is also touched by the
-// second segment's clamped end point (Walls::hit clamps t < 0 to the start vertex whatever the
-// previous segment does): two contacts, the equilibrium overlap about 2^(-2/3) of one contact's.
-// Walls::hit excludes only the t >= 1 side (owns_end). Excluding t < 0 too would need the list
-// builder to use an ownership-free distance, or a resting sphere could lose its contact between
-// two list builds. Tagged !mayfail until fixed.
-TEST_CASE("a sphere resting just beside the shared vertex of two collinear segments feels one contact", "[boundary][walls][!mayfail]") {
+// A sphere whose centre projects just before the shared vertex onto the first segment must not
+// also be touched by the second segment's clamped start vertex (Walls::hit gives the vertex to
+// neither segment while one of them has the sphere beside its interior).
+TEST_CASE("a sphere resting just beside the shared vertex of two collinear segments feels one contact", "[boundary][walls]") {
   Walls single;
   single.add(PolylineWall{{{-0.9, 0.0}, {0.9, 0.0}}, 1});
   Walls split;
@@ -184,10 +180,9 @@ TEST_CASE("a sphere at the convex edge of the slot's floor opening is pushed alo
   }
 }
 
-// KNOWN BUG, the same as above at the slot's opening: a sphere on the floor within
-// sqrt(2 R overlap) of the edge is touched by the floor and by the trough wall's clamped top
-// vertex.
-TEST_CASE("a sphere on the floor right beside the opening's edge feels one contact", "[boundary][walls][slot][!mayfail]") {
+// The same at the slot's opening: a sphere on the floor within sqrt(2 R overlap) of the edge is
+// touched by the floor only, not also by the trough wall's top vertex.
+TEST_CASE("a sphere on the floor right beside the opening's edge feels one contact", "[boundary][walls][slot]") {
   const auto g = slot(1.0, 1.2);
   const double edge = g.tips()[0] - 0.5 * g.opening_width;
   Settings st = slot_settings(g);

@@ -41,7 +41,8 @@ class Walls {
   struct Segment {
     double ax, ay, bx, by;
     double inv_len2;
-    bool owns_end;  ///< false when the next segment of the polyline handles vertex b
+    bool owns_end;   ///< false when the next segment of the polyline handles vertex b
+    bool has_prev;   ///< true when the previous segment (index - 1) shares vertex a
     std::uint32_t material;
   };
 
@@ -57,7 +58,7 @@ class Walls {
       const auto& b = w.vertices[k + 1];
       const double l2 = (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]);
       require("polyline segment length", std::sqrt(l2), Range::positive(), "m");
-      segments_.push_back({a[0], a[1], b[0], b[1], 1.0 / l2, k + 2 == w.vertices.size(), w.material});
+      segments_.push_back({a[0], a[1], b[0], b[1], 1.0 / l2, k + 2 == w.vertices.size(), k > 0, w.material});
     }
   }
 
@@ -68,22 +69,35 @@ class Walls {
   const std::vector<PlaneWall>& planes() const { return planes_; }
   const std::vector<Segment>& segments() const { return segments_; }
 
-  /// Distance and normal from wall k to centre p; distance = +inf when the wall does not count
-  /// (a vertex owned by the neighbouring segment).
-  WallHit hit(std::size_t k, const Vec3& p) const noexcept {
+ private:
+  /// Where p projects on the segment's line: 0 at a, 1 at b.
+  static double param(const Segment& s, const Vec3& p) noexcept {
+    return ((p.x - s.ax) * (s.bx - s.ax) + (p.y - s.ay) * (s.by - s.ay)) * s.inv_len2;
+  }
+
+ public:
+
+  /// Distance and normal from wall k to centre p. A polyline's shared vertex belongs to no
+  /// segment whose interior is nearer: where p lies beside segment A's interior, segment B's
+  /// clamped start vertex is not a second contact (distance +inf), and A never counts its end
+  /// vertex (B does, when p is past both). With owned = false the plain distance is returned,
+  /// for the neighbour list: a listed wall must not drop out while p moves between regions.
+  WallHit hit(std::size_t k, const Vec3& p, bool owned = true) const noexcept {
     if (k < planes_.size()) {
       const PlaneWall& w = planes_[k];
       return {dot(p - w.point, w.normal), w.normal};
     }
-    const Segment& s = segments_[k - planes_.size()];
-    const double ex = s.bx - s.ax, ey = s.by - s.ay;
-    double t = ((p.x - s.ax) * ex + (p.y - s.ay) * ey) * s.inv_len2;
+    const std::size_t ks = k - planes_.size();
+    const Segment& s = segments_[ks];
+    double t = param(s, p);
     if (t >= 1.0) {
-      if (!s.owns_end) return {INFINITY, {}};
+      if (owned && !s.owns_end) return {INFINITY, {}};
       t = 1.0;
     } else if (t < 0.0) {
+      if (owned && s.has_prev && param(segments_[ks - 1], p) < 1.0) return {INFINITY, {}};
       t = 0.0;
     }
+    const double ex = s.bx - s.ax, ey = s.by - s.ay;
     const double dx = p.x - (s.ax + t * ex), dy = p.y - (s.ay + t * ey);
     const double d = std::sqrt(dx * dx + dy * dy);
     if (d == 0.0) return {0.0, {-ey * std::sqrt(s.inv_len2), ex * std::sqrt(s.inv_len2), 0.0}};

@@ -104,7 +104,7 @@ class NeighborList {
     for (std::size_t i = 0; i < n; ++i) {
       if (inv_mass[i] == 0.0) continue;
       for (std::size_t k = 0; k < walls.count(); ++k)
-        if (walls.hit(k, x[i]).distance < radius[i] + skin) {
+        if (walls.hit(k, x[i], false).distance < radius[i] + skin) {
           wall_particle.push_back(static_cast<std::uint32_t>(i));
           wall_index.push_back(static_cast<std::uint32_t>(k));
         }
