@@ -572,7 +572,6 @@ class Solver {
     const std::size_t n = p_.size();
     fbuf_.resize(static_cast<std::size_t>(nt));
     tbuf_.resize(static_cast<std::size_t>(nt));
-    std::vector<ContactStats> st(static_cast<std::size_t>(nt));
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
@@ -580,8 +579,11 @@ class Solver {
       auto& T = tbuf_[t];
       F.assign(n, Vec3{});
       T.assign(n, Vec3{});
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, F.data(), T.data(), st[t]);
+      ContactStats local;  // per thread: a shared array of them would bounce one cache line
+      // Round-robin chunks balance the bed's denser bottom against its top; a static schedule
+      // keeps each i on the same thread, so a given thread count repeats bit for bit.
+#pragma omp for schedule(static, 256)
+      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, F.data(), T.data(), local);
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         Vec3 f{}, tq{};
@@ -589,10 +591,11 @@ class Solver {
         p_.f[i] = f;
         p_.torque[i] = tq;
       }
-    }
-    for (const auto& s : st) {
-      stats_.contacts += s.contacts;
-      stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, s.max_overlap_ratio);
+#pragma omp critical(burden_contact_stats)
+      {  // integer sum and max: the same in any order
+        stats_.contacts += local.contacts;
+        stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
+      }
     }
 #endif
   }
