@@ -169,7 +169,7 @@ class Solver {
     // half kick + drift, and the largest displacement since the last list build
     const auto& x0 = lists_.build_positions();
     const bool same = x0.size() == p_.size();
-    const PeriodicImage image(settings_.box);
+    const NearestImage image(settings_.box);
     double disp2 = 0.0;
 #if BURDEN_OMP
 #pragma omp parallel for schedule(static) reduction(max : disp2) if (par) num_threads(threads_used())
@@ -469,7 +469,7 @@ class Solver {
     const double ri = p_.radius[i], imi = p_.inv_mass[i], iii = p_.inv_inertia[i];
     const pair_params* row = &pair_tab_[p_.material[i] * nm];
     Vec3 fi{}, ti{};
-    const PeriodicImage image(settings_.box);
+    const NearestImage image(settings_.box);
     const double dt = settings_.dt;
     std::size_t contacts = 0;
     double max_ratio = st.max_overlap_ratio;
@@ -512,25 +512,6 @@ class Solver {
     st.contacts += contacts;
     st.max_overlap_ratio = max_ratio;
   }
-
-  /// Nearest image along the periodic axes, with the box lengths and their inverses in registers.
-  struct PeriodicImage {
-    double Lx, Ly, Lz;
-    bool px, py, pz;
-    explicit PeriodicImage(const Box& b) noexcept
-        : Lx(b.length(0)), Ly(b.length(1)), Lz(b.length(2)), px(b.periodic[0]), py(b.periodic[1]), pz(b.periodic[2]) {}
-    /// Listed pairs are closer than half a box length (positions are wrapped at each build and
-    /// move less than half a skin between builds), so one conditional shift per axis suffices.
-    static BURDEN_INLINE double shift(double d, double L) noexcept {
-      return d > 0.5 * L ? d - L : (d < -0.5 * L ? d + L : d);
-    }
-    BURDEN_INLINE Vec3 operator()(Vec3 d) const noexcept {
-      if (px) d.x = shift(d.x, Lx);
-      if (py) d.y = shift(d.y, Ly);
-      if (pz) d.z = shift(d.z, Lz);
-      return d;
-    }
-  };
 
   void wall_forces() noexcept {
     const std::size_t nm = materials_.size();

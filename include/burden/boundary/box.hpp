@@ -53,4 +53,22 @@ struct Box {
   }
 };
 
+/// Nearest image along the periodic axes for separations shorter than 1.5 box lengths, with the
+/// lengths held in registers: one compare and shift per axis instead of a division and a rounding.
+/// Valid for the pairs of the neighbour lists (positions are wrapped at each build and move less
+/// than half a skin between builds) and for displacements since the last build.
+struct NearestImage {
+  double Lx, Ly, Lz;
+  bool px, py, pz;
+  explicit NearestImage(const Box& b) noexcept
+      : Lx(b.length(0)), Ly(b.length(1)), Lz(b.length(2)), px(b.periodic[0]), py(b.periodic[1]), pz(b.periodic[2]) {}
+  static double shift(double d, double L) noexcept { return d > 0.5 * L ? d - L : (d < -0.5 * L ? d + L : d); }
+  Vec3 operator()(Vec3 d) const noexcept {
+    if (px) d.x = shift(d.x, Lx);
+    if (py) d.y = shift(d.y, Ly);
+    if (pz) d.z = shift(d.z, Lz);
+    return d;
+  }
+};
+
 }  // namespace burden

@@ -83,6 +83,7 @@ class NeighborList {
       collect(old_pairs, old_walls, id);
     }
     const std::size_t n = x.size();
+    const NearestImage image(box);  // positions were wrapped just before the build
     offset.assign(n + 1, 0);
     partner.clear();
     for (std::size_t i = 0; i < n; ++i) {
@@ -93,7 +94,7 @@ class NeighborList {
         if (j <= i) return;
         if (frozen_i && inv_mass[j] == 0.0) return;  // two frozen particles never interact
         const double cut = ri + radius[j];
-        if (norm2(box.separation(xi, x[j])) < cut * cut) partner.push_back(j);
+        if (norm2(image(x[j] - xi)) < cut * cut) partner.push_back(j);
       });
       // deterministic, cache-friendlier order of partners
       std::sort(partner.begin() + offset[i], partner.end());
