@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 
 function(burden_bench name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE burden::burden burden_warnings benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE burden::burden burden_project_options benchmark::benchmark)
   if(TARGET burden::openmp)
     target_link_libraries(${name} PRIVATE burden::openmp)
   endif()

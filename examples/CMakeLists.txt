@@ -5,7 +5,7 @@ find_package(ZLIB QUIET)
 
 function(burden_example name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE burden::burden burden_warnings)
+  target_link_libraries(${name} PRIVATE burden::burden burden_project_options)
   if(TARGET burden::openmp)
     target_link_libraries(${name} PRIVATE burden::openmp)
   endif()

@@ -8,7 +8,7 @@ burden_test(test_core SOURCES bad_input.cpp composition.cpp)
 add_executable(must_not_compile_temperature EXCLUDE_FROM_ALL must_not_compile/temperature.cpp)
 add_executable(must_compile_temperature_control EXCLUDE_FROM_ALL must_not_compile/temperature_control.cpp)
 foreach(t must_not_compile_temperature must_compile_temperature_control)
-  target_link_libraries(${t} PRIVATE burden::burden burden_warnings)
+  target_link_libraries(${t} PRIVATE burden::burden burden_project_options)
   add_test(NAME "compile: ${t}"
            COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${t} --config $<CONFIG>)
   # both build in the same tree: never at the same time
