@@ -63,16 +63,6 @@ class NeighborList {
   std::size_t wall_pair_count() const noexcept { return wall_particle.size(); }
   std::uint64_t builds() const noexcept { return builds_; }
 
-  /// True when the largest displacement since the last build could let a pair come into contact
-  /// unseen: 2 max|x - x_build| > skin.
-  bool needs_rebuild(const Box& box, const std::vector<Vec3>& x, double skin) const noexcept {
-    if (x.size() != x_build_.size()) return true;
-    const double lim = 0.25 * skin * skin;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (norm2(box.separation(x_build_[i], x[i])) > lim) return true;
-    return false;
-  }
-
   /// Rebuild from scratch, carrying over the history of every pair still listed.
   /// `id` are permanent particle ids (history keys).
   void build(const Box& box, const Walls& walls, const std::vector<Vec3>& x,
@@ -119,7 +109,8 @@ class NeighborList {
     ++builds_;
   }
 
-  /// Positions at the last build (the reference of the displacement check).
+  /// Positions at the last build: the solver rebuilds once some particle has moved more than half
+  /// the skin from here (two such particles could otherwise meet unlisted).
   const std::vector<Vec3>& build_positions() const noexcept { return x_build_; }
 
   /// Number of history entries carried over by the last build (for tests and diagnostics).
