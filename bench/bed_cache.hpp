@@ -4,6 +4,7 @@
 #pragma once
 #include <burden/analysis/bed.hpp>
 #include <burden/burden.hpp>
+#include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot.hpp>
 
 #include <cstdio>
@@ -14,23 +15,7 @@
 
 namespace bench {
 
-/// The thesis's chapter-4 materials (Table 4.1); mu_r is not in the thesis: 1 mm, our default.
-inline burden::MaterialTable thesis_materials() {
-  burden::MaterialTable m;
-  burden::Material ore;
-  ore.name = "burden";
-  ore.density = 2500;
-  ore.youngs_modulus = 1e7;
-  ore.poisson_ratio = 0.3;
-  ore.friction = 0.3;
-  ore.restitution = 0.8;
-  ore.rolling_friction = 1e-3;
-  m.add(ore);
-  burden::Material wall = ore;
-  wall.name = "wall";
-  m.add(wall);
-  return m;
-}
+inline burden::MaterialTable thesis_materials() { return burden::scenes::thesis_materials(); }
 
 struct BedSpec {
   std::size_t count = 25000;

@@ -11,6 +11,7 @@
 #include <burden/io/progress.hpp>
 #include <burden/io/snapshot.hpp>
 #include <burden/io/vtk.hpp>
+#include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot.hpp>
 
 #include <chrono>
@@ -109,8 +110,7 @@ int main(int argc, char** argv) {
     g.validate();
 
     MaterialTable mats;
-    Material burden_mat;
-    burden_mat.name = "burden";
+    Material burden_mat = scenes::thesis_burden_material();  // Table 4.1, then the options
     burden_mat.density = o.density;
     burden_mat.youngs_modulus = o.youngs;
     burden_mat.poisson_ratio = o.poisson;

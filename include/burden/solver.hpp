@@ -56,9 +56,7 @@ struct Settings {
     box.validate();
     require("gravity", norm(gravity), Range::non_negative(), "m/s^2");
     require("dt", dt, Range::positive(), "s");
-    if (skin >= 0.0 || !std::isnan(skin)) {
-      if (skin >= 0.0) require("skin", skin, Range::positive(), "m");
-    }
+    if (!(skin < 0.0)) require("skin", skin, Range::positive(), "m");  // negative: automatic
     require("design_impact_speed", design_impact_speed, Range::positive(), "m/s");
     require("max_initial_overlap", max_initial_overlap, Range::closed(0.0, 1.0));
     require("sort_every", sort_every, Range::closed(0, 1e9));
@@ -423,24 +421,43 @@ class Solver {
     dirty_ = false;
   }
 
-  bool pair_geometry(std::size_t i, std::size_t j, contact::Geometry& g) const noexcept {
-    const Vec3 d = settings_.box.separation(p_.x[i], p_.x[j]);
-    const double ri = p_.radius[i], rj = p_.radius[j];
-    const double rs = ri + rj, d2 = norm2(d);
-    if (d2 >= rs * rs) return false;
-    const double dist = std::sqrt(d2);
+  /// What the contact state needs of one particle; the pair loop loads particle i's once.
+  struct Side {
+    Vec3 v, w;
+    double r, inv_mass, inv_inertia;
+  };
+  BURDEN_INLINE Side side(std::size_t i) const noexcept {
+    return {p_.v[i], p_.w[i], p_.radius[i], p_.inv_mass[i], p_.inv_inertia[i]};
+  }
+
+  /// The contact state of touching particles a (i) and b (j) at separation d (nearest image),
+  /// |d| = dist; the lever arms a_i, a_j come back too (the torques need them).
+  BURDEN_INLINE contact::Geometry pair_state(const Side& a, const Side& b, const Vec3& d, double dist, double& ai,
+                                             double& aj) const noexcept {
+    const double rs = a.r + b.r;
+    contact::Geometry g;
     g.overlap = rs - dist;
+    // the contact's arithmetic is one long chain of sqrt and div: keep divisions off it
     g.n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
-    const double imi = p_.inv_mass[i], imj = p_.inv_mass[j];
-    const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
-    g.r_eff = ri * rj / rs;
-    g.m_eff = 1.0 / (imi + imj);
-    g.inv_inertia = p_.inv_inertia[i] + p_.inv_inertia[j];
-    g.v_rel = p_.v[j] - p_.v[i] - cross(ai * p_.w[i] + aj * p_.w[j], g.n);
+    ai = a.r - 0.5 * g.overlap;
+    aj = b.r - 0.5 * g.overlap;
+    g.r_eff = a.r * b.r / rs;
+    g.m_eff = 1.0 / (a.inv_mass + b.inv_mass);
+    g.inv_inertia = a.inv_inertia + b.inv_inertia;
+    g.v_rel = b.v - a.v - cross(ai * a.w + aj * b.w, g.n);
     g.v_n = dot(g.v_rel, g.n);
     g.v_t = g.v_rel - g.v_n * g.n;
-    g.w_rel = p_.w[i] - p_.w[j];
+    g.w_rel = a.w - b.w;
     g.dt = settings_.dt;
+    return g;
+  }
+
+  bool pair_geometry(std::size_t i, std::size_t j, contact::Geometry& g) const noexcept {
+    const Vec3 d = settings_.box.separation(p_.x[i], p_.x[j]);
+    const double rs = p_.radius[i] + p_.radius[j], d2 = norm2(d);
+    if (d2 >= rs * rs) return false;
+    double ai, aj;
+    g = pair_state(side(i), side(j), d, std::sqrt(d2), ai, aj);
     return true;
   }
 
@@ -465,12 +482,12 @@ class Solver {
   /// Contact forces of particle i's half-list pairs, accumulated into F/T (i's and its partners').
   void pair_forces_of(std::size_t i, Vec3* F, Vec3* T, ContactStats& st) noexcept {
     const std::size_t nm = materials_.size();
-    const Vec3 xi = p_.x[i], vi = p_.v[i], wi = p_.w[i];
-    const double ri = p_.radius[i], imi = p_.inv_mass[i], iii = p_.inv_inertia[i];
+    const Vec3 xi = p_.x[i];
+    const Side si = side(i);
+    const double ri = si.r;
     const pair_params* row = &pair_tab_[p_.material[i] * nm];
     Vec3 fi{}, ti{};
     const NearestImage image(settings_.box);
-    const double dt = settings_.dt;
     std::size_t contacts = 0;
     double max_ratio = st.max_overlap_ratio;
     for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
@@ -483,21 +500,8 @@ class Solver {
           if (!is_zero(lists_.history[k])) lists_.history[k] = history_type{};
         continue;
       }
-      contact::Geometry g;
-      // the contact's arithmetic is one long chain of sqrt and div: keep divisions off it
-      const double dist = std::sqrt(d2);
-      g.overlap = rs - dist;
-      g.n = (1.0 / dist) * d;
-      const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
-      g.r_eff = ri * rj / rs;
-      g.m_eff = 1.0 / (imi + p_.inv_mass[j]);
-      g.inv_inertia = iii + p_.inv_inertia[j];
-      const Vec3 wj = p_.w[j];
-      g.v_rel = p_.v[j] - vi - cross(ai * wi + aj * wj, g.n);
-      g.v_n = dot(g.v_rel, g.n);
-      g.v_t = g.v_rel - g.v_n * g.n;
-      g.w_rel = wi - wj;
-      g.dt = dt;
+      double ai, aj;
+      const contact::Geometry g = pair_state(si, side(j), d, std::sqrt(d2), ai, aj);
       const contact::Result res = law_(row[p_.material[j]], g, lists_.history[k]);
       fi += res.force;
       F[j] -= res.force;

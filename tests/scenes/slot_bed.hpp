@@ -4,6 +4,7 @@
 #pragma once
 #include <burden/analysis/bed.hpp>
 #include <burden/burden.hpp>
+#include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot.hpp>
 
 #include <algorithm>
@@ -25,24 +26,7 @@ constexpr double kR = 0.5 * kD;
 constexpr double kDt = 7.5e-5;  ///< s, Table 4.1
 constexpr double kG = 9.81;
 
-/// Table 4.1: density 2500, E 1e7, nu 0.3, mu 0.3, e 0.8; rolling friction 1 mm (not in the
-/// thesis, the library's default for the slot). Material 0 the burden, 1 the walls.
-inline MaterialTable thesis_materials() {
-  MaterialTable m;
-  Material ore;
-  ore.name = "burden";
-  ore.density = 2500;
-  ore.youngs_modulus = 1e7;
-  ore.poisson_ratio = 0.3;
-  ore.friction = 0.3;
-  ore.restitution = 0.8;
-  ore.rolling_friction = 1e-3;
-  m.add(ore);
-  Material wall = ore;
-  wall.name = "wall";
-  m.add(wall);
-  return m;
-}
+inline MaterialTable thesis_materials() { return scenes::thesis_materials(); }
 
 /// A slot as bench/bed_cache.hpp and examples/rs_slot.cpp build it, of the given size.
 inline scenes::SlotGeometry slot(double width, double height) {

@@ -70,7 +70,7 @@ class NeighborList {
              const std::vector<std::uint64_t>& id, const CellGrid& grid, double skin) {
     std::vector<std::pair<Key, History>> old_pairs, old_walls;
     if constexpr (has_history) {
-      collect(old_pairs, old_walls, id);
+      collect(old_pairs, old_walls);
     }
     const std::size_t n = x.size();
     const NearestImage image(box);  // positions were wrapped just before the build
@@ -119,11 +119,9 @@ class NeighborList {
  private:
   using Key = std::pair<std::uint64_t, std::uint64_t>;
 
-  void collect(std::vector<std::pair<Key, History>>& pairs, std::vector<std::pair<Key, History>>& wl,
-               const std::vector<std::uint64_t>& id) {
+  void collect(std::vector<std::pair<Key, History>>& pairs, std::vector<std::pair<Key, History>>& wl) {
     // The old list refers to the slots as they were at the last build, whose ids slot_id_ kept:
     // particles may have been sorted, added or removed since.
-    (void)id;
     const std::size_t n = std::min(offset.empty() ? 0 : offset.size() - 1, slot_id_.size());
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k)

@@ -96,12 +96,11 @@ struct PourFill {
   double fill(const SlotGeometry& g, std::size_t count, RadiusOf&& radius_of, Add&& add) const {
     require("fill.solid_fraction", solid_fraction, Range::open(0.0, 0.45));
     Random rng(seed);
-    double rmax = 0, vol = 0;
+    double rmax = 0;
     for (std::size_t k = 0; k < count; ++k) {
       const double r = radius_of(k);
       require("particle.radius", r, Range::positive(), "m");
       rmax = std::max(rmax, r);
-      vol += 4.18879020478639 * r * r * r;
     }
     // grid hash of placed spheres, cells of 2 rmax
     const double c = 2.0 * rmax;
@@ -163,7 +162,6 @@ struct PourFill {
                                                    std::to_string(solid_fraction) + "; allowed: at most " +
                                                    std::to_string(k) + " (raise slot.headroom)");
     }
-    (void)vol;
     return top;
   }
 };
