@@ -819,7 +819,7 @@ inline std::string settings_summary(const Options& o, const std::string& program
     << ", coal " << o.coal_heat_capacity << " J/(kg K); k " << o.ore_conductivity << ", " << o.coal_conductivity
     << " W/(m K)" << (o.thermal == "thesis" ? ": Table 5.1" : "") << "), gas "
     << (o.gas_law == "ideal" ? "ideal (" : "constant density (") << o.gas_density << " kg/m^3"
-    << (o.gas_law == "ideal" ? " at the start temperature; its energy books do not close: see the residuals)" : ")")
+    << (o.gas_law == "ideal" ? " at the start temperature)" : ")")
     << "\n"
     << "  " << o.ore << " ore spheres (" << o.ore_diameter * 1e3 << " mm, " << o.ore_density << " kg/m^3) + " << o.coal
     << " coal (" << o.coal_diameter * 1e3 << " mm, " << o.coal_density << " kg/m^3), slot " << o.width << " m x "

@@ -309,3 +309,37 @@ TEST_CASE("fluid-wall convection: hot walls heat still gas, the walls' heat is b
     for (double T : ga.temperature()) CHECK(T == Approx(300.0).epsilon(1e-12));
   }
 }
+
+TEST_CASE("gas energy: an ideal gas cooled by a bed contracts, draws gas back in through the outlet, and its books close", "[fluid][gas][energy]") {
+  // No inlet: the hot gas gives its heat to a cold bed, grows denser and pulls gas in through the
+  // outlet. That backflow brings the outlet cell's own temperature; the equation and the books
+  // must count it the same way (they did not: a 14 % gap in an ideal-gas slot run).
+  GasSettings s;
+  s.energy = true;
+  s.gas.ideal_gas = true;
+  s.gas.temperature = 1273.15;
+  Cartesian<2> g({4, 10}, {0, 0, 0}, {0.4, 1.0, 0.1});
+  GasSolver<2> gs(g, s);
+  std::fill(gs.void_fraction().begin(), gs.void_fraction().end(), 0.4);
+  std::fill(gs.drag_coefficient().begin(), gs.drag_coefficient().end(), 1000.0);
+  std::fill(gs.exchange_conductance().begin(), gs.exchange_conductance().end(), 0.5);
+  std::fill(gs.exchange_source().begin(), gs.exchange_source().end(), 0.5 * 300.0);
+  const double dt = 0.05;
+  double in_minus_out = 0, store = 0, hx = 0, drawn_in = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const auto r = gs.advance(dt, dt * k);
+    const double scale = std::abs(r.heat_to_particles) + std::abs(r.enthalpy_out) + 1e-12;
+    CHECK(std::abs(r.enthalpy_in - r.enthalpy_out - r.energy_storage_rate - r.heat_to_particles) < 1e-8 * scale);
+    in_minus_out += (r.enthalpy_in - r.enthalpy_out) * dt;
+    store += r.energy_storage_rate * dt;
+    hx += r.heat_to_particles * dt;
+    drawn_in -= r.outlet_mass_flow * dt;
+  }
+  CHECK(drawn_in > 0.0);  // the case does exercise backflow
+  CHECK(hx > 0.0);
+  CHECK(std::abs(in_minus_out - store - hx) < 1e-8 * hx);
+  for (double T : gs.temperature()) {
+    CHECK(T > 300.0);
+    CHECK(T < 1273.15 + 1e-9);
+  }
+}

@@ -739,7 +739,7 @@ class GasSolver {
 
   /// The gas energy equation, implicit Euler, upwind, on the converged flow:
   ///   d(rho eps c T)/dt + div(rho eps u c T) = div(eps k grad T) + sum G (T_p - T)
-  /// Inflow brings c T_inlet, outflow takes c T. The density follows the new temperature in the
+  /// Inflow brings c T_inlet, outflow takes c T, backflow at the outlet brings c T. The density follows the new temperature in the
   /// next step's flow iterations (so the mass of each step stays exactly balanced).
   void energy(double dt, GasSolveReport& r) {
     const double c = s_.gas.heat_capacity, k = s_.gas.conductivity, V = g_.volume();
@@ -764,9 +764,12 @@ class GasSolver {
           const double F_out = side ? flux_[a][f] : -flux_[a][f];
           const Role role = role_[a][f];
           if (role == Role::closed) continue;
+          // backflow through the outlet brings the cell's own temperature (zero gradient): its
+          // term F_out c T_P enters with either sign, as the outlet's books count it; the row
+          // stays diagonally dominant by the old storage rho eps_old c V / dt
+          if (role == Role::outlet) { aP += F_out * c; continue; }
           aP += std::max(F_out, 0.0) * c;
           if (role == Role::inlet) { b += std::max(-F_out, 0.0) * c * s_.inlets[inlet_of_[a][f]].temperature; continue; }
-          if (role == Role::outlet) continue;  // outflow takes T_P; backflow would bring T_P too
           auto o = q;
           o[a] += side ? 1 : -1;
           const std::size_t nb = g_.index(o[0], o[1], o[2]);
