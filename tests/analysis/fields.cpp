@@ -843,6 +843,28 @@ TEST_CASE("vtk_grid: ImageData with point and cell arrays, sizes checked", "[ana
                   std::invalid_argument);
 }
 
+TEST_CASE("vtk_grid: read_image_data_vti reads back what it wrote, and refuses a cut-short file", "[analysis][io]") {
+  const auto dir = scratch("vti_read");
+  std::vector<io::VtkGridArray> cells{{"a", 1, std::vector<double>{1, 2, 3, 4, 5, 6}},
+                                      {"k", 2, std::vector<std::int32_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}}};
+  std::vector<io::VtkGridArray> points{{"p", 1, std::vector<double>(24, 0.5)}};
+  const auto path = (dir / "g.vti").string();
+  io::write_image_data_vti(path, {3, 2, 1}, {-1, 0, 0.5}, {0.5, 0.25, 1}, cells, points);
+  const io::VtiGrid g = io::read_image_data_vti(path);
+  CHECK(g.cells == std::array<int, 3>{3, 2, 1});
+  CHECK(g.origin.x == -1.0);
+  CHECK(g.spacing.y == 0.25);
+  CHECK(g.values("a") == std::vector<double>{1, 2, 3, 4, 5, 6});
+  CHECK(g.array("k").components == 2);
+  CHECK(g.values("k")[11] == 12.0);
+  CHECK_THROWS_AS(g.array("missing"), std::invalid_argument);
+  // cut the file short: the reader says so instead of reading past its end
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size - 60);
+  CHECK_THROWS_WITH(io::read_image_data_vti(path), Catch::Contains("truncated"));
+  CHECK_THROWS_AS(io::read_image_data_vti((dir / "absent.vti").string()), std::runtime_error);
+}
+
 TEST_CASE("field maps of the slot's expected zones and flow read well (written for a look)", "[analysis][io]") {
   // Not a pixel test: the figures of a thesis-like field, for eyes (see the test's scratch folder).
   const SlotPattern s;

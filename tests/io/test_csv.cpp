@@ -62,3 +62,25 @@ TEST_CASE("csv: doubles round-trip exactly, integers and strings as written", "[
   CHECK(ls[values.size() + 2] == "0.5,0.25,0.125");
   CHECK_THROWS_AS(burden::io::CsvWriter((dir / "no" / "x.csv").string(), {"a"}), std::runtime_error);
 }
+
+TEST_CASE("csv: read_csv reads back what CsvWriter wrote, quoted fields included", "[io][csv]") {
+  const auto dir = burden_test::scratch_dir("csv_read");
+  const auto path = (dir / "r.csv").string();
+  {
+    burden::io::CsvWriter w(path, {"name", "x_m", "note"});
+    w.row("a", 0.1, "plain");
+    w.row("b", -2.5e-300, "with, comma");
+    w.row("c", std::nan(""), "say \"hi\"\nnext line");
+  }
+  const auto t = burden::io::read_csv(path);
+  REQUIRE(t.header == std::vector<std::string>{"name", "x_m", "note"});
+  REQUIRE(t.rows.size() == 3);
+  CHECK(t.number(0, "x_m") == 0.1);
+  CHECK(t.number(1, "x_m") == -2.5e-300);
+  CHECK(std::isnan(t.number(2, "x_m")));
+  CHECK(t.strings("note") == std::vector<std::string>{"plain", "with, comma", "say \"hi\"\nnext line"});
+  CHECK(t.numbers("x_m").size() == 3);
+  CHECK(t.find("missing") == -1);
+  CHECK_THROWS_WITH(t.column("missing"), Catch::Contains("no column 'missing'"));
+  CHECK_THROWS_AS(burden::io::read_csv((dir / "absent.csv").string()), std::runtime_error);
+}

@@ -232,3 +232,16 @@ TEST_CASE("png: Image clips writes and blends", "[io][png]") {
   img.fill({9, 8, 7});
   CHECK(img.at(3, 2) == Rgb{9, 8, 7});
 }
+
+TEST_CASE("png: paste copies an image at an offset and clips at the edges", "[io][png]") {
+  burden::io::Image dst(4, 3, {0, 0, 0});
+  burden::io::Image src(2, 2, {9, 8, 7});
+  src.set(1, 1, {1, 2, 3});
+  dst.paste(src, 3, 2);  // only its top-left pixel lands
+  CHECK(dst.at(3, 2) == burden::io::Rgb{9, 8, 7});
+  CHECK(dst.at(2, 2) == burden::io::Rgb{0, 0, 0});
+  dst.paste(src, 0, 0);
+  CHECK(dst.at(1, 1) == burden::io::Rgb{1, 2, 3});
+  CHECK(dst.at(0, 1) == burden::io::Rgb{9, 8, 7});
+  CHECK(dst.at(2, 0) == burden::io::Rgb{0, 0, 0});
+}

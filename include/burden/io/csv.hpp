@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 // burden::io: a CSV writer for time series and tables; numbers keep full double precision (17
 // significant digits, so they read back bit-exact). Units are SI; put them in the column names.
+// read_csv reads such a file back (RFC 4180 quoting), for analyses that compare runs.
 #pragma once
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -93,5 +96,89 @@ class CsvWriter {
   std::size_t columns_;
   std::ofstream f_;
 };
+
+/// A CSV file read back: its header and its rows as text; numbers on demand.
+struct CsvTable {
+  std::string path;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  /// Index of the column `name`, or -1.
+  int find(std::string_view name) const noexcept {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return static_cast<int>(k);
+    return -1;
+  }
+  /// Index of the column `name`; throws std::invalid_argument naming the file when it is absent.
+  std::size_t column(std::string_view name) const {
+    const int k = find(name);
+    if (k < 0) throw std::invalid_argument("burden::io::CsvTable: '" + path + "' has no column '" + std::string(name) + "'");
+    return static_cast<std::size_t>(k);
+  }
+  /// The cell (row r, column `name`) as a number: NaN when empty, "nan" or not a number.
+  double number(std::size_t r, std::string_view name) const {
+    const std::size_t k = column(name);
+    if (r >= rows.size() || k >= rows[r].size()) return std::nan("");
+    const std::string& s = rows[r][k];
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    return s.empty() || end != s.c_str() + s.size() ? std::nan("") : v;
+  }
+  /// The whole column `name` as numbers (NaN where a cell is not one).
+  std::vector<double> numbers(std::string_view name) const {
+    std::vector<double> v(rows.size());
+    for (std::size_t r = 0; r < rows.size(); ++r) v[r] = number(r, name);
+    return v;
+  }
+  /// The whole column `name` as text.
+  std::vector<std::string> strings(std::string_view name) const {
+    const std::size_t k = column(name);
+    std::vector<std::string> v(rows.size());
+    for (std::size_t r = 0; r < rows.size(); ++r) v[r] = k < rows[r].size() ? rows[r][k] : std::string();
+    return v;
+  }
+};
+
+/// Reads a CSV file with a header line (quoted fields may hold commas, quotes and line breaks).
+/// Throws std::runtime_error when it cannot be opened or has no header.
+inline CsvTable read_csv(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("burden::io::read_csv: cannot open '" + path + "'");
+  CsvTable t;
+  t.path = path;
+  std::vector<std::string> record;
+  std::string field;
+  bool quoted = false, any = false;
+  auto end_record = [&] {
+    record.push_back(std::move(field));
+    field.clear();
+    if (t.header.empty()) t.header = std::move(record);
+    else if (!(record.size() == 1 && record[0].empty())) t.rows.push_back(std::move(record));
+    record.clear();
+    any = false;
+  };
+  char c;
+  while (f.get(c)) {
+    any = true;
+    if (quoted) {
+      if (c != '"') { field += c; continue; }
+      if (f.peek() == '"') { field += '"'; f.get(c); continue; }
+      quoted = false;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      record.push_back(std::move(field));
+      field.clear();
+    } else if (c == '\n') {
+      end_record();
+    } else if (c != '\r') {
+      field += c;
+    }
+  }
+  if (any || !record.empty()) end_record();
+  if (t.header.empty() || (t.header.size() == 1 && t.header[0].empty()))
+    throw std::runtime_error("burden::io::read_csv: '" + path + "' has no header line");
+  return t;
+}
 
 }  // namespace burden::io

@@ -55,6 +55,11 @@ class Image {
     Rgb& p = px_[index(x, y)];
     p = alpha >= 1 ? c : mix(p, c, alpha);
   }
+  /// Copies `src` with its top-left corner at (x, y); what falls outside is dropped.
+  void paste(const Image& src, int x, int y) noexcept {
+    for (int j = 0; j < src.h_; ++j)
+      for (int i = 0; i < src.w_; ++i) set(x + i, y + j, src.px_[src.index(i, j)]);
+  }
   Rgb at(int x, int y) const {
     if (!contains(x, y)) throw std::out_of_range("burden::io::Image::at: pixel outside the image");
     return px_[index(x, y)];
