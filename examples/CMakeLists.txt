@@ -25,6 +25,7 @@ endif()
 burden_example(rs_slot rs_slot.cpp)
 burden_example(discharge_rate discharge_rate.cpp)
 burden_example(burden_distribution burden_distribution.cpp)
+burden_example(thesis_comparison thesis_comparison.cpp)
 
 # CI: each example with --preset tiny into a fresh folder, then check_example_outputs on what it
 # wrote (outputs exist and parse, discharge against the set rate, particle count conserved, the
@@ -43,7 +44,8 @@ if(BURDEN_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DCHECK=$<TARGET_FILE:check_example_outputs>
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/${name} "-DARGS=${_args}" "-DCHECKS=${_checks}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example_test.cmake)
-    set_tests_properties("example: ${name} tiny" PROPERTIES LABELS "example;slow" TIMEOUT 300)
+    set_tests_properties("example: ${name} tiny" PROPERTIES LABELS "example;slow" TIMEOUT 300
+                         FIXTURES_SETUP "example_${name}")
   endfunction()
 
   burden_example_test(rs_slot CHECKS
@@ -65,4 +67,11 @@ if(BURDEN_BUILD_TESTS)
     --csv central_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --csv uniform_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --pvd central_rate_18.07/particles.pvd --pvd uniform_rate_18.07/gas.pvd)
+  # the comparison's measures run on what the three tiny examples wrote
+  set(_ex ${CMAKE_CURRENT_BINARY_DIR}/example_tests)
+  add_test(NAME "example: thesis_comparison on the tiny outputs"
+           COMMAND thesis_comparison --slot ${_ex}/rs_slot=tiny --slot ${_ex}/rs_slot=again --ch5 ${_ex}/discharge_rate
+                   --ch6 ${_ex}/burden_distribution --last-windows 1 --out ${_ex}/thesis_comparison)
+  set_tests_properties("example: thesis_comparison on the tiny outputs" PROPERTIES LABELS "example;slow" TIMEOUT 120
+                       FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution")
 endif()

@@ -1,0 +1,675 @@
+// SPDX-License-Identifier: MIT
+// thesis_comparison: reads the output folders of rs_slot, discharge_rate and burden_distribution
+// runs and measures what the thesis reports of its three studies (MODEL.md section 6), so that
+// docs/thesis-comparison.md quotes numbers, not impressions. Writes figures (PNG) and one
+// Markdown file of the measures with the criteria beside them. SI units throughout.
+//
+//   thesis_comparison --slot slot_v2=2 --slot slot_v6=6 --ch5 ch5 --ch6 ch6 --out figures
+//
+// Every measure is defined here once (its comment says how), so a reader can judge it:
+// - steady solid flow: the mass-weighted relative change of the averaged solid velocity field
+//   between consecutive windows; "steady" from the first window after which it stays below
+//   1.25 x its median over the run's second half (the windows' own sampling noise);
+// - slow motion near the walls: descent speed of the wall columns over the central half's, over
+//   the upper bed (30-80 % of the bed's height);
+// - the flow zones' places (zone maps from analysis::FlowZones against the measured plug speed);
+// - gas velocity's effect: relative difference of the solid velocity fields and mean difference
+//   of the solid fraction between runs, beside the same measure within one run (its noise);
+// - heating: the bed temperature against time and height, the end temperature against the
+//   discharge rate (a least-squares line and its R^2);
+// - burden distribution: the central band's solid fraction and temperature against the rest,
+//   and the HER shares by mechanism.
+#include <CLI/CLI.hpp>
+
+#include <burden/analysis/field_output.hpp>
+#include <burden/analysis/zones.hpp>
+#include <burden/io/csv.hpp>
+#include <burden/io/field_map.hpp>
+#include <burden/io/plot.hpp>
+#include <burden/io/png.hpp>
+#include <burden/io/vtk_grid.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace burden;
+namespace fs = std::filesystem;
+const double nan = std::nan("");
+
+std::string num(double v, int digits = 3) { return io::format_number(v, digits); }
+/// A percentage with one decimal ("12.3").
+std::string pct(double share) {
+  if (!std::isfinite(share)) return "nan";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", 100.0 * share);
+  return b;
+}
+
+/// The cells of one averaging window of a SlabField CSV.
+struct Window {
+  double end = 0;
+  std::vector<Vec3> u;
+  std::vector<double> phi, mass, temperature;
+};
+
+/// A field CSV (SlabField::csv_header, optionally after a "window_end_s" column) as windows.
+struct FieldSeries {
+  int nx = 0, ny = 0;
+  double dx = 0, dy = 0;
+  std::vector<Window> windows;
+  io::FieldGrid grid() const { return {nx, ny, 0.0, nx * dx, 0.0, ny * dy}; }
+  std::size_t size() const { return std::size_t(nx) * std::size_t(ny); }
+};
+
+FieldSeries read_fields(const std::string& path) {
+  const io::CsvTable t = io::read_csv(path);
+  FieldSeries f;
+  const bool windowed = t.find("window_end_s") >= 0;
+  const auto I = t.numbers("i"), J = t.numbers("j"), X = t.numbers("x_m"), Y = t.numbers("y_m");
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    f.nx = std::max(f.nx, int(I[r]) + 1);
+    f.ny = std::max(f.ny, int(J[r]) + 1);
+  }
+  if (f.nx < 1 || f.ny < 1) throw std::runtime_error("thesis_comparison: '" + path + "' has no cells");
+  // cell centres sit at (i + 1/2) dx
+  f.dx = 2 * X[0] / (2 * I[0] + 1);
+  f.dy = 2 * Y[0] / (2 * J[0] + 1);
+  const auto vx = t.numbers("vx_m_s"), vy = t.numbers("vy_m_s"), phi = t.numbers("solid_fraction"),
+             m = t.numbers("mass_kg"), T = t.numbers("temperature_K");
+  const auto ends = windowed ? t.numbers("window_end_s") : std::vector<double>(t.rows.size(), 0.0);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (f.windows.empty() || ends[r] != f.windows.back().end) {
+      Window w;
+      w.end = ends[r];
+      w.u.assign(f.size(), {nan, nan, nan});
+      w.phi.assign(f.size(), nan);
+      w.mass.assign(f.size(), 0.0);
+      w.temperature.assign(f.size(), nan);
+      f.windows.push_back(std::move(w));
+    }
+    Window& w = f.windows.back();
+    const std::size_t c = std::size_t(I[r]) + std::size_t(f.nx) * std::size_t(J[r]);
+    w.u[c] = {vx[r], vy[r], 0.0};
+    w.phi[c] = phi[r];
+    w.mass[c] = std::isfinite(m[r]) ? m[r] : 0.0;
+    w.temperature[c] = T[r];
+  }
+  return f;
+}
+
+/// Mass-weighted mean of windows [from, to).
+Window average(const FieldSeries& f, std::size_t from, std::size_t to) {
+  Window a;
+  a.end = f.windows[to - 1].end;
+  a.u.assign(f.size(), {nan, nan, nan});
+  a.phi.assign(f.size(), nan);
+  a.mass.assign(f.size(), 0.0);
+  a.temperature.assign(f.size(), nan);
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    double m = 0, phi = 0, T = 0;
+    int n = 0;
+    Vec3 mu{};
+    for (std::size_t w = from; w < to; ++w) {
+      const Window& x = f.windows[w];
+      if (!(x.mass[c] > 0) || !std::isfinite(x.u[c].x)) continue;
+      m += x.mass[c];
+      mu += x.mass[c] * x.u[c];
+      phi += x.phi[c];
+      T += x.mass[c] * x.temperature[c];
+      ++n;
+    }
+    if (m > 0) {
+      a.u[c] = (1.0 / m) * mu;
+      a.phi[c] = phi / n;
+      a.mass[c] = m / double(to - from);
+      a.temperature[c] = T / m;
+    }
+  }
+  return a;
+}
+
+/// ||a - b|| / ||b||, weighted by b's mass, over the cells with solid in both.
+double relative_difference(const Window& a, const Window& b) {
+  double num2 = 0, den2 = 0;
+  for (std::size_t c = 0; c < a.u.size(); ++c) {
+    if (!(a.mass[c] > 0 && b.mass[c] > 0) || !std::isfinite(a.u[c].x) || !std::isfinite(b.u[c].x)) continue;
+    const Vec3 d = a.u[c] - b.u[c];
+    num2 += b.mass[c] * (d.x * d.x + d.y * d.y);
+    den2 += b.mass[c] * (b.u[c].x * b.u[c].x + b.u[c].y * b.u[c].y);
+  }
+  return den2 > 0 ? std::sqrt(num2 / den2) : nan;
+}
+
+/// Mean |phi_a - phi_b| over the cells where both hold a packed bed (phi > 0.3 in both).
+double solid_fraction_difference(const Window& a, const Window& b) {
+  double s = 0;
+  int n = 0;
+  for (std::size_t c = 0; c < a.phi.size(); ++c)
+    if (a.phi[c] > 0.3 && b.phi[c] > 0.3) { s += std::abs(a.phi[c] - b.phi[c]); ++n; }
+  return n ? s / n : nan;
+}
+
+/// The bed's top: the upper edge of the highest row whose mean solid fraction exceeds 0.3.
+double bed_top(const FieldSeries& f, const Window& w) {
+  double top = 0;
+  for (int j = 0; j < f.ny; ++j) {
+    double s = 0;
+    int n = 0;
+    for (int i = 0; i < f.nx; ++i) {
+      const double p = w.phi[std::size_t(i + f.nx * j)];
+      if (std::isfinite(p)) { s += p; ++n; }
+    }
+    if (n && s / n > 0.3) top = (j + 1) * f.dy;
+  }
+  return top;
+}
+
+/// Mass-weighted mean descent speed (-v_y) of the cells with lo <= y < hi and column i in cols.
+double descent(const FieldSeries& f, const Window& w, double lo, double hi, int i0, int i1) {
+  double m = 0, mv = 0;
+  for (int j = 0; j < f.ny; ++j) {
+    const double y = (j + 0.5) * f.dy;
+    if (y < lo || y >= hi) continue;
+    for (int i = i0; i < i1; ++i) {
+      const std::size_t c = std::size_t(i + f.nx * j);
+      if (!(w.mass[c] > 0) || !std::isfinite(w.u[c].y)) continue;
+      m += w.mass[c];
+      mv -= w.mass[c] * w.u[c].y;
+    }
+  }
+  return m > 0 ? mv / m : nan;
+}
+
+/// The plug speed that the zones are measured against: the mass-weighted descent at 55-80 % of
+/// the bed's height (a shallow bed with no cell centre there: its upper half, then all of it).
+double plug_speed(const FieldSeries& f, const Window& w) {
+  const double top = bed_top(f, w);
+  for (auto [lo, hi] : {std::pair{0.55, 0.8}, std::pair{0.5, 1.0}, std::pair{0.0, 1.0}}) {
+    const double v = descent(f, w, lo * top, hi * top, 0, f.nx);
+    if (v > 0) return v;
+  }
+  throw std::runtime_error("thesis_comparison: the bed does not descend (no positive plug speed)");
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return nan;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// Least-squares line y = a + b x and its R^2.
+void fit_line(const std::vector<double>& x, const std::vector<double>& y, double& a, double& b, double& r2) {
+  const double n = double(x.size());
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n, my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+    syy += (y[k] - my) * (y[k] - my);
+  }
+  b = sxx > 0 ? sxy / sxx : nan;
+  a = my - b * mx;
+  r2 = sxx > 0 && syy > 0 ? sxy * sxy / (sxx * syy) : nan;
+}
+
+/// Panels side by side (top-aligned) on white.
+io::Image row_of(const std::vector<io::Image>& panels) {
+  int w = 0, h = 0;
+  for (const auto& p : panels) { w += p.width(); h = std::max(h, p.height()); }
+  io::Image img(w, h);
+  int x = 0;
+  for (const auto& p : panels) { img.paste(p, x, 0); x += p.width(); }
+  return img;
+}
+io::Image column_of(const std::vector<io::Image>& rows) {
+  int w = 0, h = 0;
+  for (const auto& r : rows) { w = std::max(w, r.width()); h += r.height(); }
+  io::Image img(w, h);
+  int y = 0;
+  for (const auto& r : rows) { img.paste(r, 0, y); y += r.height(); }
+  return img;
+}
+
+io::FieldMapStyle small_map(const std::string& title, double height_m) {
+  io::FieldMapStyle st;
+  st.title = title;
+  st.pixels_per_metre = 330.0 / height_m;
+  st.text_scale = 1;
+  return st;
+}
+
+// ------------------------------------------------------------------------------------ ch. 4
+
+struct SlotRun {
+  std::string dir, label;
+  FieldSeries f;
+  io::CsvTable history;
+  double t0 = 0;  // discharge start
+};
+
+struct Md {
+  std::ostringstream s;
+  template <class T>
+  Md& operator<<(const T& v) { s << v; return *this; }
+};
+
+void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fraction, const fs::path& out, Md& md) {
+  md << "## Chapter 4: gas-solid flow (rs_slot)\n\n";
+  io::LinePlot steady(760, 460), rate(760, 460);
+  steady.title("change of the averaged solid velocity field between windows").x_label("time since discharge start (s)")
+      .y_label("relative change").y_scale(io::Scale::log);
+  rate.title("discharge rate (windows of 2 s or a quarter of the run)").x_label("time since discharge start (s)").y_label("kg/s");
+  std::vector<io::Image> rows;
+  md << "| run | windows | steady from (s) | noise (median change) | discharge set / measured, last half (kg/s) | "
+        "wall / centre descent | plug in upper half | stagnant low centre | quasi-stagnant near walls | funnel above tips | zone shares stag/quasi/plug/funnel |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<Window> finals, previous;
+  double set_rate_any = nan;
+  for (SlotRun& r : runs) {
+    const FieldSeries& f = r.f;
+    const std::size_t nw = f.windows.size();
+    // history: the discharge phase
+    const auto ph = r.history.strings("phase");
+    const auto t = r.history.numbers("time_s"), m = r.history.numbers("discharged_mass_kg"),
+               set = r.history.numbers("set_mass_kg");
+    std::vector<double> td, md_, sd;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (ph[k] == "discharge") { td.push_back(t[k]); md_.push_back(m[k]); sd.push_back(set[k]); }
+    if (td.size() < 4) throw std::runtime_error("thesis_comparison: '" + r.dir + "' has under 4 discharge samples");
+    // the set mass grows as rate x (t - t0) from the discharge's start t0
+    const double set_rate = (sd.back() - sd.front()) / (td.back() - td.front());
+    r.t0 = td.front() - sd.front() / set_rate;
+    set_rate_any = set_rate;
+    std::vector<double> rt, rr;
+    const double rw = std::min(2.0, (td.back() - td.front()) / 4);  // rate window, s
+    for (double w0 = td.front(); w0 + rw <= td.back() + 1e-9; w0 += rw) {
+      auto at = [&](double tt) {
+        const auto it = std::lower_bound(td.begin(), td.end(), tt);
+        return std::size_t(std::min<std::ptrdiff_t>(it - td.begin(), std::ptrdiff_t(td.size()) - 1));
+      };
+      const std::size_t a = at(w0), b = at(w0 + rw);
+      if (td[b] > td[a]) { rt.push_back(0.5 * (td[a] + td[b]) - r.t0); rr.push_back((md_[b] - md_[a]) / (td[b] - td[a])); }
+    }
+    rate.add(r.label, rt, rr);
+    const std::size_t half = td.size() / 2;
+    const double measured_late = (md_.back() - md_[half]) / (td.back() - td[half]);
+    // steadiness of the field
+    std::vector<double> wt, ch;
+    for (std::size_t w = 1; w < nw; ++w) {
+      wt.push_back(f.windows[w].end - r.t0);
+      ch.push_back(relative_difference(f.windows[w], f.windows[w - 1]));
+    }
+    const double noise = median(std::vector<double>(ch.begin() + std::ptrdiff_t(ch.size() / 2), ch.end()));
+    double steady_from = nan;
+    for (std::size_t k = ch.size(); k-- > 0;) {
+      if (!(ch[k] <= 1.25 * noise)) break;
+      steady_from = k ? wt[k - 1] : 0.0;
+    }
+    steady.add(r.label, wt, ch, io::Style::line_and_markers);
+    // final field, zones against the measured plug speed
+    const std::size_t k = std::min<std::size_t>(std::size_t(last_windows), nw / 2 == 0 ? 1 : nw / 2);
+    const Window fin = average(f, nw - k, nw);
+    finals.push_back(fin);
+    previous.push_back(nw >= 2 * k ? average(f, nw - 2 * k, nw - k) : fin);
+    const double top = bed_top(f, fin), W = f.nx * f.dx;
+    const double v_ref = plug_speed(f, fin);
+    const int q = std::max(1, f.nx / 4);
+    const double wall = 0.5 * (descent(f, fin, 0.3 * top, 0.8 * top, 0, 1) + descent(f, fin, 0.3 * top, 0.8 * top, f.nx - 1, f.nx));
+    const double centre = descent(f, fin, 0.3 * top, 0.8 * top, q, f.nx - q);
+    const analysis::FlowZones zones(f.nx, f.ny, fin.u, fin.phi, v_ref);
+    // where the zones lie
+    std::map<analysis::Zone, std::pair<int, int>> placed;  // (in the expected place, all)
+    const double screw = screw_fraction * W;
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) {
+        const double x = (i + 0.5) * f.dx, y = (j + 0.5) * f.dy;
+        const analysis::Zone z = zones.at(i, j);
+        bool expected = false;
+        switch (z) {
+          case analysis::Zone::plug: expected = y > 0.5 * top; break;
+          case analysis::Zone::stagnant: expected = std::abs(x - 0.5 * W) < 0.25 * W && y < top / 3; break;
+          case analysis::Zone::quasi_stagnant: expected = (x < screw || x > W - screw) && y < 0.5 * top; break;
+          case analysis::Zone::funnel:
+            expected = (std::abs(x - screw) < 0.15 * W || std::abs(x - (W - screw)) < 0.15 * W) && y < 0.5 * top;
+            break;
+          default: continue;
+        }
+        auto& p = placed[z];
+        p.first += expected;
+        ++p.second;
+      }
+    auto share = [&](analysis::Zone z) {
+      const auto it = placed.find(z);
+      if (it == placed.end() || !it->second.second) return std::string("none");
+      return pct(double(it->second.first) / it->second.second) + " % of " + std::to_string(it->second.second);
+    };
+    md << "| " << r.label << " | " << nw << " x " << num(nw > 1 ? f.windows[1].end - f.windows[0].end : 0, 2) << " s | "
+       << num(steady_from, 3) << " | " << num(noise, 2) << " | " << num(set_rate, 4) << " / " << num(measured_late, 4)
+       << " | " << num(wall / centre, 2) << " | " << share(analysis::Zone::plug) << " | "
+       << share(analysis::Zone::stagnant) << " | " << share(analysis::Zone::quasi_stagnant) << " | "
+       << share(analysis::Zone::funnel) << " | " << pct(zones.fraction(analysis::Zone::stagnant)) << "/"
+       << pct(zones.fraction(analysis::Zone::quasi_stagnant)) << "/" << pct(zones.fraction(analysis::Zone::plug)) << "/"
+       << pct(zones.fraction(analysis::Zone::funnel))
+       << " % |\n";
+    // figure row: velocity, zones, solid fraction, gas
+    const io::FieldGrid g = f.grid();
+    std::vector<double> speed(f.size()), phi(f.size());
+    for (std::size_t c = 0; c < f.size(); ++c) {
+      speed[c] = fin.mass[c] > 0 ? std::hypot(fin.u[c].x, fin.u[c].y) : nan;
+      phi[c] = fin.mass[c] > 0 ? fin.phi[c] : nan;
+    }
+    const double H = f.ny * f.dy;
+    std::vector<io::Image> panels;
+    io::QuiverStyle qs;
+    auto st = small_map(r.label + ": solid velocity", H);
+    st.label = "m/s";
+    panels.push_back(io::render_quiver_map(g, speed, fin.u, st, qs));
+    const auto cats = analysis::zone_categories();
+    st = small_map(r.label + ": flow zones", H);
+    st.label = "zone";
+    panels.push_back(io::render_category_map(g, zones.map(), cats, st));
+    st = small_map(r.label + ": solid fraction", H);
+    st.label = "phi";
+    st.vmin = 0.45;
+    st.vmax = 0.7;
+    panels.push_back(io::render_field_map(g, phi, st));
+    // the last gas file, when the run had gas
+    std::vector<fs::path> gas;
+    if (fs::is_directory(r.dir))
+      for (const auto& e : fs::directory_iterator(r.dir)) {
+        const std::string n = e.path().filename().string();
+        if (n.rfind("gas_", 0) == 0 && e.path().extension() == ".vti") gas.push_back(e.path());
+      }
+    std::sort(gas.begin(), gas.end());
+    if (!gas.empty()) {
+      const io::VtiGrid v = io::read_image_data_vti(gas.back().string());
+      const io::FieldGrid gg{v.cells[0], v.cells[1], v.origin.x, v.origin.x + v.cells[0] * v.spacing.x, v.origin.y,
+                             v.origin.y + v.cells[1] * v.spacing.y};
+      const auto& us = v.values("superficial_velocity");
+      const auto& open = v.values("open_fraction");
+      std::vector<Vec3> gu(v.size());
+      std::vector<double> gs(v.size());
+      for (std::size_t c = 0; c < v.size(); ++c) {
+        gu[c] = {us[3 * c], us[3 * c + 1], 0.0};
+        gs[c] = open[c] > 0 ? std::hypot(us[3 * c], us[3 * c + 1]) : nan;
+      }
+      st = small_map(r.label + ": gas superficial velocity", gg.y_max - gg.y_min);
+      st.label = "m/s";
+      st.vmin = std::nullopt;
+      st.vmax = std::nullopt;
+      panels.push_back(io::render_quiver_map(gg, gs, gu, st, qs));
+    }
+    rows.push_back(row_of(panels));
+  }
+  if (std::isfinite(set_rate_any)) {
+    double x0 = 1e300, x1 = -1e300;
+    for (const auto& s : rate.series()) for (double x : s.x) { x0 = std::min(x0, x); x1 = std::max(x1, x); }
+    if (x1 > x0) {
+      io::Series s;
+      s.name = "set rate";
+      s.x = {x0, x1};
+      s.y = {set_rate_any, set_rate_any};
+      s.colour = io::Rgb{0, 0, 0};
+      s.width = 1;
+      rate.add(s);
+    }
+  }
+  steady.write((out / "ch4_steadiness.png").string());
+  rate.write((out / "ch4_discharge_rate.png").string());
+  io::write_png((out / "ch4_fields.png").string(), column_of(rows));
+  md << "\nCriteria: plug flow counted in its place above half the bed's height; stagnant within the central half "
+        "and below a third of it; quasi-stagnant above the screws (x within " << screw_fraction
+     << " of the width from a wall) in the lower half; funnel within 0.15 of the width of a screw tip in the lower "
+        "half. Zones from the mean of the last " << last_windows
+     << " windows against the measured plug speed (mass-weighted descent at 55-80 % of the bed's height).\n\n";
+  if (runs.size() > 1) {
+    md << "Effect of the gas, each run against " << runs[0].label << " (final fields; beside it the same measure "
+          "between a run's last two averages, i.e. its own noise):\n\n"
+       << "| run | solid velocity difference | solid fraction difference (mean abs) | same zone | own noise: velocity / solid fraction |\n"
+       << "|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const double v_ref = plug_speed(runs[0].f, finals[0]);
+      const analysis::FlowZones z0(runs[0].f.nx, runs[0].f.ny, finals[0].u, finals[0].phi, v_ref);
+      const analysis::FlowZones zk(runs[k].f.nx, runs[k].f.ny, finals[k].u, finals[k].phi, plug_speed(runs[k].f, finals[k]));
+      std::size_t same = 0, full = 0;
+      for (std::size_t c = 0; c < z0.size() && c < zk.size(); ++c) {
+        if (z0.zone(c) == analysis::Zone::empty && zk.zone(c) == analysis::Zone::empty) continue;
+        ++full;
+        same += z0.zone(c) == zk.zone(c);
+      }
+      md << "| " << runs[k].label << " | " << num(relative_difference(finals[k], finals[0]), 2) << " | "
+         << num(solid_fraction_difference(finals[k], finals[0]), 2) << " | " << pct(full ? double(same) / double(full) : nan)
+         << " % | " << num(relative_difference(previous[k], finals[k]), 2) << " / "
+         << num(solid_fraction_difference(previous[k], finals[k]), 2) << " |\n";
+    }
+    md << "\n";
+  }
+  md << "Figures: `ch4_fields.png` (a row per run: solid velocity, zones, solid fraction, gas), `ch4_steadiness.png`, "
+        "`ch4_discharge_rate.png`.\n\n";
+}
+
+// ------------------------------------------------------------------------------ ch. 5 and 6
+
+/// The cases of a heat study's curves.csv, in the order they appear.
+struct Curves {
+  std::vector<std::string> cases;
+  std::map<std::string, std::vector<std::size_t>> rows;
+  io::CsvTable t;
+};
+Curves read_curves(const fs::path& dir) {
+  Curves c;
+  c.t = io::read_csv((dir / "curves.csv").string());
+  const auto names = c.t.strings("case");
+  for (std::size_t r = 0; r < names.size(); ++r) {
+    if (!c.rows.count(names[r])) c.cases.push_back(names[r]);
+    c.rows[names[r]].push_back(r);
+  }
+  return c;
+}
+
+/// Mean solid fraction and temperature of a case's porosity.csv over the packed cells inside
+/// (or outside) the central band |x - W/2| < band/2, from a height lo to hi.
+void band_means(const FieldSeries& f, const Window& w, double band, double lo, double hi, bool inside, double& phi,
+                double& T) {
+  const double W = f.nx * f.dx;
+  double sp = 0, sm = 0, smT = 0;
+  int n = 0;
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      const double x = (i + 0.5) * f.dx, y = (j + 0.5) * f.dy;
+      const std::size_t c = std::size_t(i + f.nx * j);
+      if (y < lo || y >= hi || (std::abs(x - 0.5 * W) < 0.5 * band) != inside || !(w.phi[c] > 0.3)) continue;
+      sp += w.phi[c];
+      ++n;
+      if (std::isfinite(w.temperature[c])) { sm += w.mass[c]; smT += w.mass[c] * w.temperature[c]; }
+    }
+  phi = n ? sp / n : nan;
+  T = sm > 0 ? smT / sm : nan;
+}
+
+void chapter5(const fs::path& dir, const fs::path& out, Md& md) {
+  md << "## Chapter 5: discharge rate and heating (discharge_rate)\n\n";
+  const Curves c = read_curves(dir);
+  io::LinePlot temp(760, 460), profile(760, 460);
+  temp.title("mean bed temperature").x_label("time since the hot gas (s)").y_label("C");
+  profile.title("bed temperature against height, end of each case").x_label("C").y_label("height (m)");
+  std::vector<double> rates, finals;
+  md << "| case | rate (kg/s) | end T (C) | T at half time (C) | lower third / upper third at the end (C) | mean solid fraction | HER conv / cond / rad |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  const io::CsvTable summary = io::read_csv((dir / "summary.csv").string());
+  std::vector<Window> ends;
+  std::vector<FieldSeries> fields;
+  for (const std::string& cs : c.cases) {
+    const auto& rr = c.rows.at(cs);
+    std::vector<double> x, y;
+    for (std::size_t r : rr) { x.push_back(c.t.number(r, "time_since_gas_s")); y.push_back(c.t.number(r, "mean_T_C")); }
+    temp.add(cs, x, y);
+    const double rate = c.t.number(rr.back(), "rate_kg_s");
+    rates.push_back(rate);
+    finals.push_back(y.back());
+    const double half = y[y.size() / 2];
+    FieldSeries f = read_fields((dir / cs / "porosity.csv").string());
+    const Window w = f.windows.back();
+    const double top = bed_top(f, w);
+    std::vector<double> hy, hT;
+    for (int j = 0; j < f.ny; ++j) {
+      double m = 0, mT = 0;
+      for (int i = 0; i < f.nx; ++i) {
+        const std::size_t k = std::size_t(i + f.nx * j);
+        if (w.mass[k] > 0 && std::isfinite(w.temperature[k])) { m += w.mass[k]; mT += w.mass[k] * w.temperature[k]; }
+      }
+      if (m > 0 && (j + 0.5) * f.dy < top) { hy.push_back((j + 0.5) * f.dy); hT.push_back(mT / m - 273.15); }
+    }
+    profile.add(cs, hT, hy, io::Style::line_and_markers);
+    double p_all, T_low, T_high, dummy;
+    band_means(f, w, 1e9, 0, top, true, p_all, dummy);
+    band_means(f, w, 1e9, 0, top / 3, true, dummy, T_low);
+    band_means(f, w, 1e9, 2 * top / 3, top, true, dummy, T_high);
+    std::size_t srow = 0;
+    for (std::size_t k = 0; k < summary.rows.size(); ++k)
+      if (summary.rows[k][summary.column("case")] == cs) srow = k;
+    const double hc = summary.number(srow, "her_convection_J"), hk = summary.number(srow, "her_conduction_J"),
+                 hr = summary.number(srow, "her_radiation_J"), ht = hc + hk + hr;
+    md << "| " << cs << " | " << num(rate, 4) << " | " << num(y.back(), 4) << " | " << num(half, 4) << " | "
+       << num(T_low - 273.15, 4) << " / " << num(T_high - 273.15, 4) << " | " << num(p_all, 3) << " | "
+       << pct(hc / ht) << " / " << pct(hk / ht) << " / " << pct(hr / ht) << " % |\n";
+    ends.push_back(w);
+    fields.push_back(std::move(f));
+  }
+  temp.write((out / "ch5_bed_temperature.png").string());
+  profile.write((out / "ch5_temperature_profile.png").string());
+  double a, b, r2;
+  fit_line(rates, finals, a, b, r2);
+  double dphi = 0;
+  for (std::size_t k = 1; k < ends.size(); ++k) dphi = std::max(dphi, solid_fraction_difference(ends[k], ends[0]));
+  md << "\nEnd temperature against rate: T = " << num(a, 4) << " C " << (b < 0 ? "- " : "+ ") << num(std::abs(b), 3)
+     << " C per kg/s (R^2 " << num(r2, 3) << ", " << rates.size() << " rates)"
+     << (b < 0 ? ": lower rate, hotter bed" : ": NOT hotter at lower rates") << ". Largest mean |difference| of the "
+     << "end solid fraction between a rate and the first: " << num(dphi, 2) << ".\n\n"
+     << "Figures: `ch5_bed_temperature.png`, `ch5_temperature_profile.png`.\n\n";
+}
+
+void chapter6(const fs::path& dir, double band_share, const fs::path& out, Md& md) {
+  md << "## Chapter 6: burden distribution (burden_distribution)\n\n";
+  const Curves c = read_curves(dir);
+  const io::CsvTable summary = io::read_csv((dir / "summary.csv").string());
+  io::LinePlot centre(760, 460), shares(760, 460);
+  centre.title("central band minus outer temperature").x_label("time since the hot gas (s)").y_label("K");
+  shares.title("HER shares by mechanism").x_label("time since the hot gas (s)").y_label("share of the HER")
+      .y_range(0, 1);
+  md << "| case | burden | rate (kg/s) | end T (C) | centre - outer T at the end (K) | centre / outer solid fraction, lower half | centre / outer, upper half | HER conv / cond / rad |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  std::set<std::string> seen;
+  for (const std::string& cs : c.cases) {
+    const auto& rr = c.rows.at(cs);
+    std::vector<double> x, d, sc, sk, sr;
+    for (std::size_t r : rr) {
+      x.push_back(c.t.number(r, "time_since_gas_s"));
+      d.push_back(c.t.number(r, "centre_T_K") - c.t.number(r, "outer_T_K"));
+      sc.push_back(c.t.number(r, "share_convection"));
+      sk.push_back(c.t.number(r, "share_conduction"));
+      sr.push_back(c.t.number(r, "share_radiation"));
+    }
+    centre.add(cs, x, d);
+    const std::string b = c.t.strings("burden")[rr.front()];
+    if (seen.insert(b).second) {  // the first case of each burden
+      // colour by mechanism, markers on the second burden
+      const io::Style style = seen.size() == 1 ? io::Style::line : io::Style::line_and_markers;
+      const std::pair<const char*, const std::vector<double>*> mech[] = {{" convection", &sc}, {" conduction", &sk}, {" radiation", &sr}};
+      for (std::size_t k = 0; k < 3; ++k) {
+        io::Series ser;
+        ser.name = b + mech[k].first;
+        ser.x = x;
+        ser.y = *mech[k].second;
+        ser.style = style;
+        ser.marker_radius = 3;
+        ser.colour = io::category(k);
+        shares.add(std::move(ser));
+      }
+    }
+    const FieldSeries f = read_fields((dir / cs / "porosity.csv").string());
+    const Window& w = f.windows.back();
+    const double top = bed_top(f, w), band = band_share * f.nx * f.dx;
+    double pcl, pol, pcu, pou, t;
+    band_means(f, w, band, 0, 0.5 * top, true, pcl, t);
+    band_means(f, w, band, 0, 0.5 * top, false, pol, t);
+    band_means(f, w, band, 0.5 * top, top, true, pcu, t);
+    band_means(f, w, band, 0.5 * top, top, false, pou, t);
+    std::size_t srow = 0;
+    for (std::size_t k = 0; k < summary.rows.size(); ++k)
+      if (summary.rows[k][summary.column("case")] == cs) srow = k;
+    const double hc = summary.number(srow, "her_convection_J"), hk = summary.number(srow, "her_conduction_J"),
+                 hr = summary.number(srow, "her_radiation_J"), ht = hc + hk + hr;
+    md << "| " << cs << " | " << c.t.strings("burden")[rr.front()] << " | " << num(c.t.number(rr.back(), "rate_kg_s"), 4)
+       << " | " << num(c.t.number(rr.back(), "mean_T_C"), 4) << " | " << num(d.back(), 3) << " | " << num(pcl, 3)
+       << " / " << num(pol, 3) << " | " << num(pcu, 3) << " / " << num(pou, 3) << " | " << pct(hc / ht) << " / "
+       << pct(hk / ht) << " / " << pct(hr / ht) << " % |\n";
+  }
+  centre.write((out / "ch6_centre_minus_outer.png").string());
+  shares.write((out / "ch6_her_shares.png").string());
+  md << "\nThe central band: |x - W/2| < " << band_share << " W (the example's default band: the coal's share of the "
+        "burden's volume). Figures: `ch6_centre_minus_outer.png`, `ch6_her_shares.png`.\n\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"thesis_comparison: measures rs_slot / discharge_rate / burden_distribution outputs against what the "
+               "thesis reports (MODEL.md section 6)"};
+  std::vector<std::string> slots;
+  std::string ch5, ch6, out = "thesis_comparison_out";
+  int last_windows = 3;
+  double screw_fraction = 0.3, band_share = 0.201;
+  app.add_option("--slot", slots, "an rs_slot output folder and its label, DIR=LABEL (repeat; the first is the reference)");
+  app.add_option("--ch5", ch5, "a discharge_rate output folder");
+  app.add_option("--ch6", ch6, "a burden_distribution output folder");
+  app.add_option("--band-share", band_share,
+                 "central band's share of the width for ch. 6 (default 0.201: the coal's share of the burden's volume "
+                 "at the thesis's 10,000 ore of 60 mm and 8,500 coal of 40 mm, the example's default band)");
+  app.add_option("--last-windows", last_windows, "averaging windows at the end of an rs_slot run that make its final field")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--screw-fraction", screw_fraction, "screw length / slot width (rs_slot's default 0.3)")
+      ->check(CLI::Range(0.0, 0.5));
+  app.get_option("--band-share")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--out", out, "output folder (figures and comparison.md)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    fs::create_directories(out);
+    Md md;
+    md << "# Measures of the runs against the thesis (written by thesis_comparison)\n\n";
+    if (!slots.empty()) {
+      std::vector<SlotRun> runs;
+      for (const std::string& s : slots) {
+        SlotRun r;
+        const auto eq = s.find('=');
+        r.dir = s.substr(0, eq);
+        r.label = eq == std::string::npos ? r.dir : s.substr(eq + 1);
+        r.f = read_fields((fs::path(r.dir) / "fields.csv").string());
+        r.history = io::read_csv((fs::path(r.dir) / "history.csv").string());
+        runs.push_back(std::move(r));
+      }
+      chapter4(runs, last_windows, screw_fraction, out, md);
+    }
+    if (!ch5.empty()) chapter5(ch5, out, md);
+    if (!ch6.empty()) chapter6(ch6, band_share, out, md);
+    std::ofstream((fs::path(out) / "comparison.md").string()) << md.s.str();
+    std::cout << md.s.str();
+  } catch (const std::exception& e) {
+    std::cerr << "thesis_comparison: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
