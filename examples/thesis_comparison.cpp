@@ -367,16 +367,20 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     // figure row: velocity, zones, solid fraction, gas
     const io::FieldGrid g = f.grid();
     std::vector<double> speed(f.size()), phi(f.size());
+    std::vector<Vec3> ub = fin.u;
     for (std::size_t c = 0; c < f.size(); ++c) {
-      speed[c] = fin.mass[c] > 0 ? std::hypot(fin.u[c].x, fin.u[c].y) : nan;
+      // the bed only: the charge falling onto it would set the colour scale and hide the bed's flow
+      const bool bed = fin.mass[c] > 0 && (double(c / std::size_t(f.nx)) + 0.5) * f.dy < top;
+      speed[c] = bed ? std::hypot(fin.u[c].x, fin.u[c].y) : nan;
+      if (!bed) ub[c] = {0, 0, 0};
       phi[c] = fin.mass[c] > 0 ? fin.phi[c] : nan;
     }
     const double H = f.ny * f.dy;
     std::vector<io::Image> panels;
     io::QuiverStyle qs;
-    auto st = small_map(r.label + ": solid velocity", H);
+    auto st = small_map(r.label + ": solid velocity (bed)", H);
     st.label = "m/s";
-    panels.push_back(io::render_quiver_map(g, speed, fin.u, st, qs));
+    panels.push_back(io::render_quiver_map(g, speed, ub, st, qs));
     const auto cats = analysis::zone_categories();
     st = small_map(r.label + ": flow zones", H);
     st.label = "zone";
