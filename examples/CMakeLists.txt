@@ -34,7 +34,7 @@ burden_example(thesis_comparison thesis_comparison.cpp)
 # test preset runs them, the asan preset (which excludes "long|slow") skips them.
 if(BURDEN_BUILD_TESTS)
   add_executable(check_example_outputs check_example_outputs.cpp)
-  target_link_libraries(check_example_outputs PRIVATE burden_project_options)
+  target_link_libraries(check_example_outputs PRIVATE burden::burden burden_project_options)
   # burden_example_test(<example> ARGS <example args...> CHECKS <checker args...>)
   function(burden_example_test name)
     cmake_parse_arguments(T "" "" "ARGS;CHECKS" ${ARGN})

@@ -22,6 +22,8 @@
 // --energy   (with --summary) |energy_residual_J| <= 1e-6 x (|gas_in_J - gas_out_J| + |radiation_in_J|):
 //            the energy ledger of the heat examples closes (it does to round-off).
 // SI units throughout (kg, s, J).
+#include <burden/io/csv.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -50,49 +52,14 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
-/// One CSV line into fields (RFC 4180 quotes).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') { cur += '"'; ++i; }
-      else if (c == '"') quoted = false;
-      else cur += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
+/// A CSV file (io::read_csv); false when it cannot be read.
+bool read_table(const fs::path& p, burden::io::CsvTable& t) {
+  try {
+    t = burden::io::read_csv(p.string());
+    return true;
+  } catch (const std::exception&) {
+    return false;
   }
-  out.push_back(cur);
-  return out;
-}
-
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t k = 0; k < header.size(); ++k)
-      if (header[k] == name) return static_cast<int>(k);
-    return -1;
-  }
-};
-
-bool read_table(const fs::path& p, Table& t) {
-  std::ifstream f(p);
-  if (!f) return false;
-  std::string line;
-  if (!std::getline(f, line)) return false;
-  t.header = split_csv(line);
-  while (std::getline(f, line))
-    if (!line.empty()) t.rows.push_back(split_csv(line));
-  return true;
 }
 
 bool finite_number(const std::string& s, double& v) {
@@ -124,13 +91,13 @@ std::vector<fs::path> glob(const fs::path& dir, const std::string& pattern) {
 }
 
 void check_csv(const fs::path& dir, const std::string& file, const std::string& cols) {
-  Table t;
+  burden::io::CsvTable t;
   if (!read_table(dir / file, t)) return report(false, file + ": cannot read");
   report(!t.rows.empty(), file + ": " + std::to_string(t.rows.size()) + " rows");
   std::stringstream ss(cols);
   std::string c;
   while (std::getline(ss, c, ',')) {
-    const int k = t.column(c);
+    const int k = t.find(c);
     if (k < 0) { report(false, file + ": no column '" + c + "'"); continue; }
     std::size_t bad = 0;
     std::string first;
@@ -187,15 +154,15 @@ void check_pvd(const fs::path& dir, const std::string& file) {
 }
 
 void check_summary(const fs::path& dir, const std::string& file, bool energy) {
-  Table t;
+  burden::io::CsvTable t;
   if (!read_table(dir / file, t)) return report(false, file + ": cannot read");
   report(!t.rows.empty(), file + ": " + std::to_string(t.rows.size()) + " case(s)");
   auto get = [&](const std::vector<std::string>& r, const std::string& name, double& v) {
-    const int k = t.column(name);
+    const int k = t.find(name);
     return k >= 0 && static_cast<std::size_t>(k) < r.size() && finite_number(r[static_cast<std::size_t>(k)], v);
   };
   for (const auto& r : t.rows) {
-    const std::string name = t.column("case") >= 0 ? r[static_cast<std::size_t>(t.column("case"))] : "?";
+    const std::string name = t.find("case") >= 0 ? r[static_cast<std::size_t>(t.find("case"))] : "?";
     double rate, time, mass, mmax, n0, n1;
     if (!get(r, "set_rate_kg_s", rate) || !get(r, "discharge_s", time) || !get(r, "discharged_kg", mass) ||
         !get(r, "max_particle_kg", mmax) || !get(r, "particles_start", n0) || !get(r, "particles_end", n1)) {
