@@ -461,6 +461,25 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     }
     md << "\n";
   }
+  // how firm the zone map is: the same field against thresholds halved and doubled
+  md << "How firm the zones are (shares of the bed's cells, stagnant/quasi-stagnant/plug/funnel, with the "
+        "stagnant and quasi-stagnant speed thresholds of analysis::ZoneCriteria and the funnel's excess over the plug "
+        "speed scaled):\n\n| run | x 0.5 | x 1 (default) | x 2 |\n|---|---|---|---|\n";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    md << "| " << runs[k].label;
+    for (double scale : {0.5, 1.0, 2.0}) {
+      analysis::ZoneCriteria zc;
+      zc.stagnant *= scale;
+      zc.quasi_stagnant *= scale;
+      zc.funnel_speed = 1.0 + 0.5 * scale;  // the excess over the plug speed scales
+      const analysis::FlowZones z(runs[k].f.nx, runs[k].f.ny, finals[k].u, finals[k].phi,
+                                  plug_speed(runs[k].f, finals[k]), zc);
+      md << " | " << pct(z.fraction(analysis::Zone::stagnant)) << "/" << pct(z.fraction(analysis::Zone::quasi_stagnant))
+         << "/" << pct(z.fraction(analysis::Zone::plug)) << "/" << pct(z.fraction(analysis::Zone::funnel));
+    }
+    md << " |\n";
+  }
+  md << "\n";
   md << "Figures: `ch4_fields.png` (a row per run: solid velocity, zones, solid fraction, gas), `ch4_steadiness.png`, "
         "`ch4_discharge_rate.png`.\n\n";
 }
