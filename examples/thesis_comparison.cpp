@@ -30,6 +30,7 @@
 #include <burden/io/vtk_grid.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -274,7 +275,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
   rate.title("discharge rate (windows of 2 s or a quarter of the run)").x_label("time since discharge start (s)").y_label("kg/s");
   std::vector<io::Image> rows;
   md << "| run | windows | steady from (s) | noise (median change) | discharge set / measured, last half (kg/s) | "
-        "wall / centre descent | plug in upper half | stagnant low centre | quasi-stagnant near walls | funnel above tips | zone shares stag/quasi/plug/funnel |\n"
+        "wall / centre descent | plug, upper half | stagnant, low centre | quasi-stagnant, above the screws | funnel, above the tips | zone shares stag/quasi/plug/funnel |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<Window> finals, previous;
   double set_rate_any = nan;
@@ -330,31 +331,37 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     const double wall = 0.5 * (descent(f, fin, 0.3 * top, 0.8 * top, 0, 1) + descent(f, fin, 0.3 * top, 0.8 * top, f.nx - 1, f.nx));
     const double centre = descent(f, fin, 0.3 * top, 0.8 * top, q, f.nx - q);
     const analysis::FlowZones zones(f.nx, f.ny, fin.u, fin.phi, v_ref);
-    // where the zones lie
-    std::map<analysis::Zone, std::pair<int, int>> placed;  // (in the expected place, all)
+    // where the zones lie: each zone's expected region; per zone, the share of its region's bed
+    // cells that are of it (coverage) and the share of its cells that lie in its region (precision)
     const double screw = screw_fraction * W;
+    auto region = [&](analysis::Zone z, double x, double y) {
+      switch (z) {
+        case analysis::Zone::plug: return y > 0.5 * top;
+        case analysis::Zone::stagnant: return std::abs(x - 0.5 * W) < 0.25 * W && y < top / 3;
+        case analysis::Zone::quasi_stagnant: return (x < screw || x > W - screw) && y < 0.5 * top;
+        case analysis::Zone::funnel:
+          return (std::abs(x - screw) < 0.15 * W || std::abs(x - (W - screw)) < 0.15 * W) && y < 0.5 * top;
+        default: return false;
+      }
+    };
+    std::map<analysis::Zone, std::array<int, 3>> placed;  // (of it in its region, region's bed cells, all of it)
     for (int j = 0; j < f.ny; ++j)
       for (int i = 0; i < f.nx; ++i) {
         const double x = (i + 0.5) * f.dx, y = (j + 0.5) * f.dy;
-        const analysis::Zone z = zones.at(i, j);
-        bool expected = false;
-        switch (z) {
-          case analysis::Zone::plug: expected = y > 0.5 * top; break;
-          case analysis::Zone::stagnant: expected = std::abs(x - 0.5 * W) < 0.25 * W && y < top / 3; break;
-          case analysis::Zone::quasi_stagnant: expected = (x < screw || x > W - screw) && y < 0.5 * top; break;
-          case analysis::Zone::funnel:
-            expected = (std::abs(x - screw) < 0.15 * W || std::abs(x - (W - screw)) < 0.15 * W) && y < 0.5 * top;
-            break;
-          default: continue;
+        const analysis::Zone here = zones.at(i, j);
+        if (here == analysis::Zone::empty || y > top) continue;
+        for (analysis::Zone z : {analysis::Zone::plug, analysis::Zone::stagnant, analysis::Zone::quasi_stagnant,
+                                 analysis::Zone::funnel}) {
+          auto& p = placed[z];
+          const bool in = region(z, x, y);
+          p[0] += in && here == z;
+          p[1] += in;
+          p[2] += here == z;
         }
-        auto& p = placed[z];
-        p.first += expected;
-        ++p.second;
       }
     auto share = [&](analysis::Zone z) {
-      const auto it = placed.find(z);
-      if (it == placed.end() || !it->second.second) return std::string("none");
-      return pct(double(it->second.first) / it->second.second) + " % of " + std::to_string(it->second.second);
+      const auto& p = placed[z];
+      return pct(p[1] ? double(p[0]) / p[1] : nan) + " / " + pct(p[2] ? double(p[0]) / p[2] : nan) + " %";
     };
     md << "| " << r.label << " | " << nw << " x " << num(nw > 1 ? f.windows[1].end - f.windows[0].end : 0, 2) << " s | "
        << num(steady_from, 3) << " | " << num(noise, 2) << " | " << num(set_rate, 4) << " / " << num(measured_late, 4)
@@ -434,8 +441,10 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
   steady.write((out / "ch4_steadiness.png").string());
   rate.write((out / "ch4_discharge_rate.png").string());
   io::write_png((out / "ch4_fields.png").string(), column_of(rows));
-  md << "\nCriteria: plug flow counted in its place above half the bed's height; stagnant within the central half "
-        "and below a third of it; quasi-stagnant above the screws (x within " << screw_fraction
+  md << "\nEach zone's column: coverage / precision, i.e. the share of its expected region's bed cells that are "
+        "of that zone, and the share of that zone's cells that lie in its region. Regions: plug flow above half the "
+        "bed's height; stagnant within the central half and below a third of it; quasi-stagnant above the screws (x "
+        "within " << screw_fraction
      << " of the width from a wall) in the lower half; funnel within 0.15 of the width of a screw tip in the lower "
         "half. Zones from the mean of the last " << last_windows
      << " windows against the measured plug speed (mass-weighted descent at 55-80 % of the bed's height).\n\n";
