@@ -4,7 +4,7 @@
 // docs/thesis-comparison.md quotes numbers, not impressions. Writes figures (PNG) and one
 // Markdown file of the measures with the criteria beside them. SI units throughout.
 //
-//   thesis_comparison --slot slot_v2=2 --slot slot_v6=6 --ch5 ch5 --ch6 ch6 --out figures
+//   thesis_comparison --slot slot_v2="2 m/s" --slot slot_v6="6 m/s" --ch5 ch5_a --ch5 ch5_b --ch6 ch6 --out figures
 //
 // Every measure is defined here once (its comment says how), so a reader can judge it:
 // - steady solid flow: the mass-weighted relative change of the averaged solid velocity field
@@ -495,25 +495,93 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
 
 // ------------------------------------------------------------------------------ ch. 5 and 6
 
-/// The cases of a heat study's curves.csv, in the order they appear.
-struct Curves {
-  std::vector<std::string> cases;
-  std::map<std::string, std::vector<std::size_t>> rows;
-  io::CsvTable t;
+/// One case of a heat study: its folder's history.csv (written as it runs, so a case still
+/// running or stopped early can be read) and, once the case has ended, its porosity.csv.
+struct HeatCase {
+  std::string name, burden;
+  double rate = 0;                            // kg/s, from the set mass's slope
+  std::vector<double> t, T, centre, outer;    // s since the hot gas; C; K
+  std::vector<double> conv, cond, rad;        // HER by mechanism, W
+  bool has_field = false;
+  FieldSeries field;
 };
-Curves read_curves(const fs::path& dir) {
-  Curves c;
-  c.t = io::read_csv((dir / "curves.csv").string());
-  const auto names = c.t.strings("case");
-  for (std::size_t r = 0; r < names.size(); ++r) {
-    if (!c.rows.count(names[r])) c.cases.push_back(names[r]);
-    c.rows[names[r]].push_back(r);
+
+/// Every case folder (a subfolder with a history.csv) of each study folder, in name order.
+std::vector<HeatCase> read_heat_cases(const std::vector<std::string>& dirs) {
+  std::vector<HeatCase> cases;
+  for (const std::string& d : dirs) {
+    std::vector<fs::path> sub;
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.is_directory() && fs::exists(e.path() / "history.csv") && fs::file_size(e.path() / "history.csv") > 0)
+        sub.push_back(e.path());
+    std::sort(sub.begin(), sub.end());
+    for (const fs::path& c : sub) {
+      HeatCase h;
+      h.name = c.filename().string();
+      h.burden = h.name.rfind("central", 0) == 0 ? "central" : "uniform";
+      const io::CsvTable t = io::read_csv((c / "history.csv").string());
+      const auto ts = t.numbers("time_since_gas_s"), T = t.numbers("mean_T_K"), ce = t.numbers("centre_T_K"),
+                 ou = t.numbers("outer_T_K"), set = t.numbers("set_mass_kg"), cv = t.numbers("her_convection_W"),
+                 cd = t.numbers("her_conduction_W"), rd = t.numbers("her_radiation_W");
+      for (std::size_t r = 0; r < ts.size(); ++r) {
+        if (!std::isfinite(ts[r]) || !std::isfinite(T[r])) continue;  // a row cut short by a running case
+        h.t.push_back(ts[r]);
+        h.T.push_back(T[r] - 273.15);
+        h.centre.push_back(ce[r]);
+        h.outer.push_back(ou[r]);
+        h.conv.push_back(cv[r]);
+        h.cond.push_back(cd[r]);
+        h.rad.push_back(rd[r]);
+        if (h.t.size() > 1 && h.t.back() > h.t.front()) h.rate = (set[r] - set[0]) / (h.t.back() - h.t.front());
+      }
+      if (h.t.size() < 2) {  // a case that has only just started
+        std::cerr << "thesis_comparison: skipping '" << c.string() << "' (under two samples)\n";
+        continue;
+      }
+      if (fs::exists(c / "porosity.csv")) {
+        h.field = read_fields((c / "porosity.csv").string());
+        h.has_field = true;
+      }
+      cases.push_back(std::move(h));
+    }
   }
-  return c;
+  if (cases.empty()) throw std::runtime_error("thesis_comparison: no case folder with a history.csv");
+  return cases;
 }
 
-/// Mean solid fraction and temperature of a case's porosity.csv over the packed cells inside
-/// (or outside) the central band |x - W/2| < band/2, from a height lo to hi.
+/// v(t) by linear interpolation (the last value past the end).
+double at_time(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  const auto it = std::lower_bound(t.begin(), t.end(), x);
+  if (it == t.begin()) return v.front();
+  if (it == t.end()) return v.back();
+  const std::size_t k = std::size_t(it - t.begin());
+  const double w = (x - t[k - 1]) / (t[k] - t[k - 1]);
+  return (1 - w) * v[k - 1] + w * v[k];
+}
+
+/// Heat exchanged by each mechanism up to time x (trapezoid rule over the samples), J.
+std::array<double, 3> her_until(const HeatCase& h, double x) {
+  std::array<double, 3> q{};
+  for (std::size_t k = 1; k < h.t.size() && h.t[k] <= x + 1e-12; ++k) {
+    const double dt = h.t[k] - h.t[k - 1];
+    q[0] += 0.5 * dt * (h.conv[k] + h.conv[k - 1]);
+    q[1] += 0.5 * dt * (h.cond[k] + h.cond[k - 1]);
+    q[2] += 0.5 * dt * (h.rad[k] + h.rad[k - 1]);
+  }
+  return q;
+}
+std::string her_shares(const std::array<double, 3>& q) {
+  const double s = q[0] + q[1] + q[2];
+  return pct(q[0] / s) + " / " + pct(q[1] / s) + " / " + pct(q[2] / s) + " %";
+}
+double common_time(const std::vector<HeatCase>& cases) {
+  double t = 1e300;
+  for (const HeatCase& h : cases) t = std::min(t, h.t.back());
+  return t;
+}
+
+/// Mean solid fraction and temperature over the packed cells inside (or outside) the central
+/// band |x - W/2| < band/2, from a height lo to hi.
 void band_means(const FieldSeries& f, const Window& w, double band, double lo, double hi, bool inside, double& phi,
                 double& T) {
   const double W = f.nx * f.dx;
@@ -532,128 +600,130 @@ void band_means(const FieldSeries& f, const Window& w, double band, double lo, d
   T = sm > 0 ? smT / sm : nan;
 }
 
-void chapter5(const fs::path& dir, const fs::path& out, Md& md) {
+void chapter5(const std::vector<std::string>& dirs, const fs::path& out, Md& md) {
   md << "## Chapter 5: discharge rate and heating (discharge_rate)\n\n";
-  const Curves c = read_curves(dir);
+  const std::vector<HeatCase> cases = read_heat_cases(dirs);
+  const double tc = common_time(cases);
   io::LinePlot temp(760, 460), profile(760, 460);
   temp.title("mean bed temperature").x_label("time since the hot gas (s)").y_label("C");
   profile.title("bed temperature against height, end of each case").x_label("C").y_label("height (m)");
-  std::vector<double> rates, finals;
-  md << "| case | rate (kg/s) | end T (C) | T at half time (C) | lower third / upper third at the end (C) | mean solid fraction | HER conv / cond / rad |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  const io::CsvTable summary = io::read_csv((dir / "summary.csv").string());
-  std::vector<Window> ends;
-  std::vector<FieldSeries> fields;
-  for (const std::string& cs : c.cases) {
-    const auto& rr = c.rows.at(cs);
-    std::vector<double> x, y;
-    for (std::size_t r : rr) { x.push_back(c.t.number(r, "time_since_gas_s")); y.push_back(c.t.number(r, "mean_T_C")); }
-    temp.add(cs, x, y);
-    const double rate = c.t.number(rr.back(), "rate_kg_s");
-    rates.push_back(rate);
-    finals.push_back(y.back());
-    const double half = y[y.size() / 2];
-    FieldSeries f = read_fields((dir / cs / "porosity.csv").string());
-    const Window w = f.windows.back();
-    const double top = bed_top(f, w);
-    std::vector<double> hy, hT;
-    for (int j = 0; j < f.ny; ++j) {
-      double m = 0, mT = 0;
-      for (int i = 0; i < f.nx; ++i) {
-        const std::size_t k = std::size_t(i + f.nx * j);
-        if (w.mass[k] > 0 && std::isfinite(w.temperature[k])) { m += w.mass[k]; mT += w.mass[k] * w.temperature[k]; }
+  std::vector<double> rates, at_tc;
+  md << "Cases compared at the time all have reached: " << num(tc, 3) << " s of hot gas.\n\n"
+     << "| case | rate (kg/s) | T at " << num(tc, 3) << " s (C) | at half that (C) | own end: t (s), T (C) | "
+        "lowest / highest third at its end (C) | mean solid fraction | HER conv / cond / rad to " << num(tc, 3) << " s |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  std::vector<const HeatCase*> with_field;
+  for (const HeatCase& h : cases) {
+    temp.add(h.name, h.t, h.T);
+    rates.push_back(h.rate);
+    at_tc.push_back(at_time(h.t, h.T, tc));
+    std::string thirds = "n/a", phi_s = "n/a";
+    if (h.has_field) {
+      const FieldSeries& f = h.field;
+      const Window& w = f.windows.back();
+      const double top = bed_top(f, w);
+      std::vector<double> hy, hT;
+      for (int j = 0; j < f.ny; ++j) {
+        double m = 0, mT = 0;
+        for (int i = 0; i < f.nx; ++i) {
+          const std::size_t k = std::size_t(i + f.nx * j);
+          if (w.mass[k] > 0 && std::isfinite(w.temperature[k])) { m += w.mass[k]; mT += w.mass[k] * w.temperature[k]; }
+        }
+        if (m > 0 && (j + 0.5) * f.dy < top) { hy.push_back((j + 0.5) * f.dy); hT.push_back(mT / m - 273.15); }
       }
-      if (m > 0 && (j + 0.5) * f.dy < top) { hy.push_back((j + 0.5) * f.dy); hT.push_back(mT / m - 273.15); }
+      if (!hy.empty()) profile.add(h.name, hT, hy, io::Style::line_and_markers);
+      double p_all, T_low, T_high, dummy;
+      band_means(f, w, 1e9, 0, top, true, p_all, dummy);
+      band_means(f, w, 1e9, 0, top / 3, true, dummy, T_low);
+      band_means(f, w, 1e9, 2 * top / 3, top, true, dummy, T_high);
+      thirds = num(T_low - 273.15, 4) + " / " + num(T_high - 273.15, 4);
+      phi_s = num(p_all, 3);
+      with_field.push_back(&h);
     }
-    profile.add(cs, hT, hy, io::Style::line_and_markers);
-    double p_all, T_low, T_high, dummy;
-    band_means(f, w, 1e9, 0, top, true, p_all, dummy);
-    band_means(f, w, 1e9, 0, top / 3, true, dummy, T_low);
-    band_means(f, w, 1e9, 2 * top / 3, top, true, dummy, T_high);
-    std::size_t srow = 0;
-    for (std::size_t k = 0; k < summary.rows.size(); ++k)
-      if (summary.rows[k][summary.column("case")] == cs) srow = k;
-    const double hc = summary.number(srow, "her_convection_J"), hk = summary.number(srow, "her_conduction_J"),
-                 hr = summary.number(srow, "her_radiation_J"), ht = hc + hk + hr;
-    md << "| " << cs << " | " << num(rate, 4) << " | " << num(y.back(), 4) << " | " << num(half, 4) << " | "
-       << num(T_low - 273.15, 4) << " / " << num(T_high - 273.15, 4) << " | " << num(p_all, 3) << " | "
-       << pct(hc / ht) << " / " << pct(hk / ht) << " / " << pct(hr / ht) << " % |\n";
-    ends.push_back(w);
-    fields.push_back(std::move(f));
+    md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(at_tc.back(), 4) << " | "
+       << num(at_time(h.t, h.T, 0.5 * tc), 4) << " | " << num(h.t.back(), 3) << ", " << num(h.T.back(), 4) << " | "
+       << thirds << " | " << phi_s << " | " << her_shares(her_until(h, tc)) << " |\n";
   }
   temp.write((out / "ch5_bed_temperature.png").string());
-  profile.write((out / "ch5_temperature_profile.png").string());
-  double a, b, r2;
-  fit_line(rates, finals, a, b, r2);
-  double dphi = 0;
-  for (std::size_t k = 1; k < ends.size(); ++k) dphi = std::max(dphi, solid_fraction_difference(ends[k], ends[0]));
-  md << "\nEnd temperature against rate: T = " << num(a, 4) << " C " << (b < 0 ? "- " : "+ ") << num(std::abs(b), 3)
-     << " C per kg/s (R^2 " << num(r2, 3) << ", " << rates.size() << " rates)"
-     << (b < 0 ? ": lower rate, hotter bed" : ": NOT hotter at lower rates") << ". Largest mean |difference| of the "
-     << "end solid fraction between a rate and the first: " << num(dphi, 2) << ".\n\n"
-     << "Figures: `ch5_bed_temperature.png`, `ch5_temperature_profile.png`.\n\n";
+  if (!profile.series().empty()) profile.write((out / "ch5_temperature_profile.png").string());
+  md << "\n";
+  if (cases.size() >= 2) {
+    double a, b, r2;
+    fit_line(rates, at_tc, a, b, r2);
+    md << "Temperature at " << num(tc, 3) << " s against the rate: T = " << num(a, 4) << " C " << (b < 0 ? "- " : "+ ")
+       << num(std::abs(b), 3) << " C per kg/s (" << cases.size() << " rates" << (cases.size() > 2 ? ", R^2 " + num(r2, 3) : "")
+       << ")" << (b < 0 ? ": the lower rate gives the hotter bed" : ": NOT hotter at the lower rate") << ".\n";
+  }
+  if (with_field.size() >= 2) {
+    double dphi = 0;
+    for (std::size_t k = 1; k < with_field.size(); ++k)
+      dphi = std::max(dphi, solid_fraction_difference(with_field[k]->field.windows.back(), with_field[0]->field.windows.back()));
+    md << "Largest mean |difference| of the end solid fraction between a case and the first: " << num(dphi, 2) << ".\n";
+  }
+  md << "\nFigures: `ch5_bed_temperature.png`" << (profile.series().empty() ? "" : ", `ch5_temperature_profile.png`")
+     << ".\n\n";
 }
 
-void chapter6(const fs::path& dir, double band_share, const fs::path& out, Md& md) {
+void chapter6(const std::vector<std::string>& dirs, double band_share, const fs::path& out, Md& md) {
   md << "## Chapter 6: burden distribution (burden_distribution)\n\n";
-  const Curves c = read_curves(dir);
-  const io::CsvTable summary = io::read_csv((dir / "summary.csv").string());
+  const std::vector<HeatCase> cases = read_heat_cases(dirs);
+  const double tc = common_time(cases);
   io::LinePlot centre(760, 460), shares(760, 460);
   centre.title("central band minus outer temperature").x_label("time since the hot gas (s)").y_label("K");
   shares.title("HER shares by mechanism").x_label("time since the hot gas (s)").y_label("share of the HER")
       .y_range(0, 1);
-  md << "| case | burden | rate (kg/s) | end T (C) | centre - outer T at the end (K) | centre / outer solid fraction, lower half | centre / outer, upper half | HER conv / cond / rad |\n"
+  md << "Cases compared at " << num(tc, 3) << " s of hot gas.\n\n"
+     << "| case | burden | rate (kg/s) | T at " << num(tc, 3) << " s (C) | centre - outer T then (K) | "
+        "centre / outer solid fraction at its end, lower half | upper half | HER conv / cond / rad to " << num(tc, 3) << " s |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   std::set<std::string> seen;
-  for (const std::string& cs : c.cases) {
-    const auto& rr = c.rows.at(cs);
-    std::vector<double> x, d, sc, sk, sr;
-    for (std::size_t r : rr) {
-      x.push_back(c.t.number(r, "time_since_gas_s"));
-      d.push_back(c.t.number(r, "centre_T_K") - c.t.number(r, "outer_T_K"));
-      sc.push_back(c.t.number(r, "share_convection"));
-      sk.push_back(c.t.number(r, "share_conduction"));
-      sr.push_back(c.t.number(r, "share_radiation"));
+  for (const HeatCase& h : cases) {
+    std::vector<double> d(h.t.size()), sc(h.t.size()), sk(h.t.size()), sr(h.t.size());
+    for (std::size_t k = 0; k < h.t.size(); ++k) {
+      d[k] = h.centre[k] - h.outer[k];
+      const double s = h.conv[k] + h.cond[k] + h.rad[k];
+      sc[k] = s > 0 ? h.conv[k] / s : nan;
+      sk[k] = s > 0 ? h.cond[k] / s : nan;
+      sr[k] = s > 0 ? h.rad[k] / s : nan;
     }
-    centre.add(cs, x, d);
-    const std::string b = c.t.strings("burden")[rr.front()];
-    if (seen.insert(b).second) {  // the first case of each burden
+    centre.add(h.name, h.t, d);
+    if (seen.insert(h.burden).second) {  // the first case of each burden
       // colour by mechanism, markers on the second burden
       const io::Style style = seen.size() == 1 ? io::Style::line : io::Style::line_and_markers;
       const std::pair<const char*, const std::vector<double>*> mech[] = {{" convection", &sc}, {" conduction", &sk}, {" radiation", &sr}};
       for (std::size_t k = 0; k < 3; ++k) {
         io::Series ser;
-        ser.name = b + mech[k].first;
-        ser.x = x;
-        ser.y = *mech[k].second;
+        ser.name = h.burden + mech[k].first;
+        // the first sample has no heat yet: no share
+        ser.x.assign(h.t.begin() + 1, h.t.end());
+        ser.y.assign(mech[k].second->begin() + 1, mech[k].second->end());
         ser.style = style;
         ser.marker_radius = 3;
         ser.colour = io::category(k);
         shares.add(std::move(ser));
       }
     }
-    const FieldSeries f = read_fields((dir / cs / "porosity.csv").string());
-    const Window& w = f.windows.back();
-    const double top = bed_top(f, w), band = band_share * f.nx * f.dx;
-    double pcl, pol, pcu, pou, t;
-    band_means(f, w, band, 0, 0.5 * top, true, pcl, t);
-    band_means(f, w, band, 0, 0.5 * top, false, pol, t);
-    band_means(f, w, band, 0.5 * top, top, true, pcu, t);
-    band_means(f, w, band, 0.5 * top, top, false, pou, t);
-    std::size_t srow = 0;
-    for (std::size_t k = 0; k < summary.rows.size(); ++k)
-      if (summary.rows[k][summary.column("case")] == cs) srow = k;
-    const double hc = summary.number(srow, "her_convection_J"), hk = summary.number(srow, "her_conduction_J"),
-                 hr = summary.number(srow, "her_radiation_J"), ht = hc + hk + hr;
-    md << "| " << cs << " | " << c.t.strings("burden")[rr.front()] << " | " << num(c.t.number(rr.back(), "rate_kg_s"), 4)
-       << " | " << num(c.t.number(rr.back(), "mean_T_C"), 4) << " | " << num(d.back(), 3) << " | " << num(pcl, 3)
-       << " / " << num(pol, 3) << " | " << num(pcu, 3) << " / " << num(pou, 3) << " | " << pct(hc / ht) << " / "
-       << pct(hk / ht) << " / " << pct(hr / ht) << " % |\n";
+    std::string lower = "n/a", upper = "n/a";
+    if (h.has_field) {
+      const FieldSeries& f = h.field;
+      const Window& w = f.windows.back();
+      const double top = bed_top(f, w), band = band_share * f.nx * f.dx;
+      double pcl, pol, pcu, pou, t;
+      band_means(f, w, band, 0, 0.5 * top, true, pcl, t);
+      band_means(f, w, band, 0, 0.5 * top, false, pol, t);
+      band_means(f, w, band, 0.5 * top, top, true, pcu, t);
+      band_means(f, w, band, 0.5 * top, top, false, pou, t);
+      lower = num(pcl, 3) + " / " + num(pol, 3);
+      upper = num(pcu, 3) + " / " + num(pou, 3);
+    }
+    md << "| " << h.name << " | " << h.burden << " | " << num(h.rate, 4) << " | " << num(at_time(h.t, h.T, tc), 4)
+       << " | " << num(at_time(h.t, d, tc), 3) << " | " << lower << " | " << upper << " | "
+       << her_shares(her_until(h, tc)) << " |\n";
   }
   centre.write((out / "ch6_centre_minus_outer.png").string());
   shares.write((out / "ch6_her_shares.png").string());
-  md << "\nThe central band: |x - W/2| < " << band_share << " W (the example's default band: the coal's share of the "
-        "burden's volume). Figures: `ch6_centre_minus_outer.png`, `ch6_her_shares.png`.\n\n";
+  md << "\nThe central band: |x - W/2| < " << band_share << " W / 2 (the example's default band: the coal's share of "
+        "the burden's volume). Figures: `ch6_centre_minus_outer.png`, `ch6_her_shares.png`.\n\n";
 }
 
 }  // namespace
@@ -662,12 +732,13 @@ int main(int argc, char** argv) {
   CLI::App app{"thesis_comparison: measures rs_slot / discharge_rate / burden_distribution outputs against what the "
                "thesis reports (MODEL.md section 6)"};
   std::vector<std::string> slots;
-  std::string ch5, ch6, out = "thesis_comparison_out";
+  std::vector<std::string> ch5, ch6;
+  std::string out = "thesis_comparison_out";
   int last_windows = 3;
   double screw_fraction = 0.3, band_share = 0.201;
   app.add_option("--slot", slots, "an rs_slot output folder and its label, DIR=LABEL (repeat; the first is the reference)");
-  app.add_option("--ch5", ch5, "a discharge_rate output folder");
-  app.add_option("--ch6", ch6, "a burden_distribution output folder");
+  app.add_option("--ch5", ch5, "discharge_rate output folders (repeat: their cases are compared together)");
+  app.add_option("--ch6", ch6, "burden_distribution output folders (repeat: their cases are compared together)");
   app.add_option("--band-share", band_share,
                  "central band's share of the width for ch. 6 (default 0.201: the coal's share of the burden's volume "
                  "at the thesis's 10,000 ore of 60 mm and 8,500 coal of 40 mm, the example's default band)");
