@@ -99,6 +99,21 @@ struct coupling_of<T, true> {
   using porosity = std::conditional_t<std::is_void_v<typename T::porosity>, fluid::DividedVolume, typename T::porosity>;
   using type = fluid::Coupling<typename T::drag, porosity, T::grid::dim, heat::convection_t<typename T::heat>>;
 };
+/// A policy's name for a checkpoint's composition string ("?" for a policy without one).
+template <class T>
+std::string policy_name() {
+  if constexpr (requires { { T::name() } -> std::convertible_to<std::string>; }) return T::name();
+  else if constexpr (requires { std::string(T::name); }) return std::string(T::name);
+  else return "?";
+}
+template <class H> struct heat_names { static std::string get() { return "none"; } };
+template <class... Ms> struct heat_names<heat::Transfer<Ms...>> {
+  static std::string get() {
+    std::string s;
+    ((s += (s.empty() ? "" : "+") + policy_name<Ms>()), ...);
+    return s;
+  }
+};
 /// A cold solver holds no thermal engine.
 struct NoHeat {};
 template <class T, bool = T::has_heat>
@@ -335,6 +350,113 @@ class Solver {
     time_ = good_->time;
     step_ = good_->step;
     dirty_ = true;
+  }
+
+  // ---- checkpoints (io/checkpoint.hpp: io::save_checkpoint, io::load_checkpoint) ----
+
+  /// What a checkpoint of this model must match: contact law and history size, particle fields,
+  /// drag law, porosity map and mesh dimension, heat mechanisms. Two models of the same
+  /// composition read each other's checkpoints.
+  static std::string checkpoint_composition() {
+    std::string s = "burden::Solver; contact " + detail::policy_name<law_type>() + " (history " +
+                    std::to_string(HistoryArray<history_type>::stored ? sizeof(history_type) : 0) +
+                    " bytes); fields [" + particles_type::field_names() + "]";
+    if constexpr (has_gas)
+      s += "; gas " + detail::policy_name<typename coupling_type::drag_type>() + " drag, " +
+           detail::policy_name<typename coupling_type::map_type>() + " porosity, " +
+           std::to_string(coupling_type::grid_type::dim) + "-D mesh";
+    else
+      s += "; no gas";
+    if constexpr (has_heat) s += "; heat " + detail::heat_names<typename traits::heat>::get();
+    else s += "; no heat";
+    return s;
+  }
+
+  /// Write the state as sections of `w` (an io::CheckpointWriter): "scene" (the shape a reader
+  /// checks), "solver" (time, step, counters), "particles", "contacts", and with gas "gas" and
+  /// "coupling", with heat "heat". The last good state is not written (a restart keeps a new one).
+  template <class W>
+  void save(W& w) const {
+    auto& sc = w.section("scene");
+    sc.put(settings_.dt, settings_.box.lo, settings_.box.hi, settings_.box.periodic, settings_.gravity,
+           static_cast<std::uint64_t>(materials_.size()), static_cast<std::uint64_t>(walls_.count()));
+    for (std::size_t k = 0; k < materials_.size(); ++k) sc.put(materials_[k].density);
+    w.section("solver").put(time_, step_, next_id_, skin_, builds_since_sort_, prepared_, dirty_, stats_);
+    auto& ps = w.section("particles");
+    ps.put(static_cast<std::uint64_t>(p_.size()));
+    p_.for_each_array([&](const auto& a) { ps.put(a); });
+    lists_.save(w.section("contacts"));
+    if constexpr (has_gas) {
+      auto& gas = w.section("gas");
+      coupling_.save(gas, w.section("coupling"));
+    }
+    if constexpr (has_heat) thermal_.save(w.section("heat"));
+  }
+
+  /// Read the state from `r` (an io::CheckpointReader) into this solver, which must be built as
+  /// the checkpointed one was (materials, walls, settings, mesh). Throws CheckpointError naming
+  /// the section on any mismatch; the state changes only once every section has been read.
+  template <class R>
+  void load(const R& r) {
+    auto sc = r.section("scene");
+    static const char* axis[3] = {"x", "y", "z"};
+    sc.expect("dt, s", settings_.dt);
+    for (int k = 0; k < 3; ++k) sc.expect(std::string("box lower corner, m, along ") + axis[k], settings_.box.lo[k]);
+    for (int k = 0; k < 3; ++k) sc.expect(std::string("box upper corner, m, along ") + axis[k], settings_.box.hi[k]);
+    for (int k = 0; k < 3; ++k) sc.expect(std::string("box periodic along ") + axis[k], settings_.box.periodic[k]);
+    for (int k = 0; k < 3; ++k) sc.expect(std::string("gravity, m/s^2, along ") + axis[k], settings_.gravity[k]);
+    sc.expect("materials", static_cast<std::uint64_t>(materials_.size()));
+    sc.expect("walls", static_cast<std::uint64_t>(walls_.count()));
+    for (std::size_t k = 0; k < materials_.size(); ++k)
+      sc.expect("density of material " + std::to_string(k) + " ('" + materials_[k].name + "'), kg/m^3",
+                materials_[k].density);
+    sc.finish();
+    Solver t = *this;  // read into a copy: a bad section leaves this solver as it was
+    t.good_.reset();
+    auto so = r.section("solver");
+    so.get(t.time_, t.step_, t.next_id_, t.skin_, t.builds_since_sort_, t.prepared_, t.dirty_, t.stats_);
+    so.finish();
+    auto ps = r.section("particles");
+    const auto n = ps.template read<std::uint64_t>();
+    t.p_.for_each_array([&](auto& a) {
+      ps.get(a);
+      if (a.size() != n)
+        ps.fail("a particle array holds " + std::to_string(a.size()) + " values for " + std::to_string(n) + " particles");
+    });
+    ps.finish();
+    for (std::size_t i = 0; i < t.p_.size(); ++i)
+      if (t.p_.material[i] >= materials_.size())
+        ps.fail("particle id " + std::to_string(t.p_.id[i]) + " has material " + std::to_string(t.p_.material[i]) +
+                "; this scene has " + std::to_string(materials_.size()) + " materials");
+    auto cs = r.section("contacts");
+    t.lists_.load(cs);
+    cs.finish();
+    // lists built for other particles than these (and not due for a rebuild) are another run's
+    if (t.prepared_ && !t.dirty_ && (t.lists_.offset.size() != n + 1 || t.lists_.build_positions().size() != n))
+      cs.fail("the lists were built for " + std::to_string(t.lists_.build_positions().size()) + " particles, the "
+              "checkpoint holds " + std::to_string(n));
+    if constexpr (has_gas) {
+      auto gas = r.section("gas");
+      auto own = r.section("coupling");
+      t.coupling_.load(gas, own);
+      gas.finish();
+      own.finish();
+    }
+    if constexpr (has_heat) {
+      auto th = r.section("heat");
+      t.thermal_.load(th);
+      th.finish();
+    }
+    *this = std::move(t);
+    if (prepared_) {  // what prepare() derives from the scene, without touching the state
+      build_pair_table();
+      analyse_time_step();
+      if constexpr (has_heat) {
+        heat_capacity_.clear();
+        for (std::size_t k = 0; k < materials_.size(); ++k) heat_capacity_.push_back(materials_[k].heat_capacity);
+      }
+      keep_good_state();
+    }
   }
 
   /// Visit every current particle-particle contact as (i, j, geometry, pair params); j is the

@@ -9,3 +9,7 @@ if(ZLIB_FOUND)
   target_link_libraries(test_io PRIVATE ZLIB::ZLIB)
   target_compile_definitions(test_io PRIVATE BURDEN_WITH_ZLIB=1)
 endif()
+
+# Checkpoints: restarts bit for bit with gas and heat on, refusals, atomic writes (a forked child
+# killed mid-write), the stop signal.
+burden_test(test_checkpoint SOURCES test_checkpoint.cpp)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // burden: errors. Bad input throws ParameterError naming the parameter and its allowed range;
-// a run whose state goes non-finite throws NonFiniteError naming the step and the particle.
+// a run whose state goes non-finite throws NonFiniteError naming the step and the particle;
+// a checkpoint that cannot be read into this solver throws CheckpointError naming the section.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -89,6 +90,23 @@ class ConvergenceError : public std::runtime_error {
   }
   int iterations_;
   double mass_residual_, velocity_residual_;
+};
+
+/// A checkpoint that cannot be written, or cannot be read into this solver: another format
+/// version or model, a truncated or corrupted file, a scene that does not match. section() names
+/// the part of the file ("file", "header", "particles", ...); what() says what was expected and
+/// what was found.
+class CheckpointError : public std::runtime_error {
+ public:
+  CheckpointError(std::string path, std::string section, const std::string& message)
+      : std::runtime_error("checkpoint '" + path + "'" + (section.empty() ? "" : ", section '" + section + "'") +
+                           ": " + message),
+        path_(std::move(path)), section_(std::move(section)) {}
+  const std::string& path() const noexcept { return path_; }
+  const std::string& section() const noexcept { return section_; }
+
+ private:
+  std::string path_, section_;
 };
 
 /// An interval of allowed values, open or closed at each end, for messages and checks.

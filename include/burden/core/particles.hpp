@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <numeric>
+#include <string>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -111,6 +112,18 @@ class Particles<type_list<Extra...>> {
   void for_each_array(Fn&& fn) {
     fn(x); fn(v); fn(w); fn(f); fn(torque); fn(radius); fn(inv_mass); fn(inv_inertia); fn(mass); fn(material); fn(id);
     std::apply([&fn](auto&... a) { (fn(a), ...); }, extra_);
+  }
+  template <class Fn>
+  void for_each_array(Fn&& fn) const {
+    fn(x); fn(v); fn(w); fn(f); fn(torque); fn(radius); fn(inv_mass); fn(inv_inertia); fn(mass); fn(material); fn(id);
+    std::apply([&fn](const auto&... a) { (fn(a), ...); }, extra_);
+  }
+  /// The declared fields' names and value sizes, "temperature:8,fluid_force:24" (a checkpoint
+  /// records them: its particle section must be read into a store with the same arrays).
+  static std::string field_names() {
+    std::string s;
+    ((s += (s.empty() ? "" : ",") + std::string(Extra::name) + ":" + std::to_string(sizeof(typename Extra::value_type))), ...);
+    return s;
   }
 
   /// Bytes of particle data per particle (for the memory-bandwidth floor of the benchmarks).

@@ -265,6 +265,22 @@ class Coupling {
     return last_;
   }
 
+  /// Checkpoints (io/checkpoint.hpp): the gas (its own section, `gas`) and what the coupling
+  /// holds between exchanges (`own`): each particle's cell weights and drag coefficient, the
+  /// cells' reaction, the last report and the counters.
+  template <class Out>
+  void save(Out& gas, Out& own) const {
+    gas_.save(gas);
+    own.put(s_.interval, last_, offset_, cells_, solid_, K_, G_eff_, reaction_, total_seconds_, total_gas_seconds_,
+            exchanges_);
+  }
+  template <class In>
+  void load(In& gas, In& own) {
+    gas_.load(gas);
+    own.expect("coupling interval, DEM steps", s_.interval);
+    own.get(last_, offset_, cells_, solid_, K_, G_eff_, reaction_, total_seconds_, total_gas_seconds_, exchanges_);
+  }
+
  private:
   static double volume_of(double r) noexcept { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
   static GasSettings with_energy(GasSettings g) {

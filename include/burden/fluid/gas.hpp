@@ -285,6 +285,37 @@ class GasSolver {
     return m;
   }
 
+  /// Checkpoints (io/checkpoint.hpp): every field a next step reads (pressure, density,
+  /// temperature, face velocities and fluxes, void fractions now and before, the exchange terms),
+  /// the inlets' velocity, temperature and start time (a program may change them between steps),
+  /// time and the last report. The mesh, the faces' roles and the settings are the scene's: the
+  /// reader checks the mesh's shape and the inlet count.
+  template <class Out>
+  void save(Out& out) const {
+    for (int a = 0; a < D; ++a) out.put(g_.n(a));
+    out.put(g_.lo(), g_.hi(), static_cast<std::uint64_t>(s_.inlets.size()));
+    for (const Inlet& in : s_.inlets) out.put(in.velocity, in.temperature, in.start_time);
+    out.put(p_, rho_, T_, eps_, eps_old_, rho_eps_old_, beta_, hx_g_, hx_gt_, beta_v_, u_, u_old_, flux_, dcoef_);
+    out.put(time_, started_, last_);
+  }
+  template <class In>
+  void load(In& in) {
+    static const char* axis[3] = {"x", "y", "z"};
+    for (int a = 0; a < D; ++a) in.expect(std::string("gas mesh cells along ") + axis[a], g_.n(a));
+    for (int k = 0; k < 3; ++k) in.expect(std::string("gas mesh lower corner, m, along ") + axis[k], g_.lo()[k]);
+    for (int k = 0; k < 3; ++k) in.expect(std::string("gas mesh upper corner, m, along ") + axis[k], g_.hi()[k]);
+    in.expect("gas inlets", static_cast<std::uint64_t>(s_.inlets.size()));
+    for (Inlet& i : s_.inlets) in.get(i.velocity, i.temperature, i.start_time);
+    in.get(p_, rho_, T_, eps_, eps_old_, rho_eps_old_, beta_, hx_g_, hx_gt_, beta_v_, u_, u_old_, flux_, dcoef_);
+    in.get(time_, started_, last_);
+    for (int a = 0; a < D; ++a)
+      if (u_[a].size() != g_.faces(a) || flux_[a].size() != g_.faces(a))
+        in.fail("the gas face fields do not match the mesh");
+    if (p_.size() != g_.size() || T_.size() != g_.size() || eps_.size() != g_.size())
+      in.fail("the gas cell fields have " + std::to_string(p_.size()) + " cells, the mesh " + std::to_string(g_.size()));
+    ldlt_ = Factorisation{};  // analysed afresh (the same pattern: the same factor)
+  }
+
   /// Per-cell mass imbalance of the current fields, kg/s (for tests: zero when converged).
   std::vector<double> mass_imbalance(double dt) const {
     std::vector<double> out(g_.size(), 0.0);

@@ -255,6 +255,33 @@ class Engine {
     ++updates_;
   }
 
+  /// Checkpoints (io/checkpoint.hpp): the contact ages of the collisional scheme (sorted by pair,
+  /// so the file does not depend on the hash map's order), the booked heat and the counters.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(s_.interval, rates_, totals_, updates_, sweep_, gas_conductivity_);
+    std::vector<std::pair<std::uint64_t, ContactAge>> ages(ages_.begin(), ages_.end());
+    std::sort(ages.begin(), ages.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    out.put(static_cast<std::uint64_t>(ages.size()));
+    for (const auto& [key, a] : ages) out.put(key, a.age, a.t_c, a.g_coll, a.seen);
+  }
+  template <class In>
+  void load(In& in) {
+    in.expect("heat interval, DEM steps", s_.interval);
+    in.get(rates_, totals_, updates_, sweep_, gas_conductivity_);
+    const auto n = in.template read<std::uint64_t>();
+    if (n > in.left() / 40) in.fail("truncated: " + std::to_string(n) + " contact ages do not fit the section");
+    ages_.clear();
+    ages_.reserve(n);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      std::uint64_t key;
+      ContactAge a;
+      in.get(key, a.age, a.t_c, a.g_coll, a.seen);
+      ages_.emplace(key, a);
+    }
+    bad_ = -1;
+  }
+
   /// Index of a particle whose temperature went non-finite or non-positive in the last update, or -1.
   long bad_particle() const noexcept { return bad_; }
   void clear_bad() noexcept { bad_ = -1; }

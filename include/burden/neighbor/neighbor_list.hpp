@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -115,6 +116,29 @@ class NeighborList {
 
   /// Number of history entries carried over by the last build (for tests and diagnostics).
   std::size_t carried_over() const noexcept { return carried_; }
+
+  /// Checkpoints (io/checkpoint.hpp): the lists, their history and what the next build and the
+  /// rebuild test need (the ids and positions of the last build), so a restart rebuilds exactly
+  /// when an uninterrupted run would.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(offset, partner, wall_particle, wall_index, x_build_, slot_id_, builds_, static_cast<std::uint64_t>(carried_));
+    if constexpr (HistoryArray<History>::stored) out.put(history.data, wall_history.data);
+  }
+  template <class In>
+  void load(In& in) {
+    std::uint64_t carried = 0;
+    in.get(offset, partner, wall_particle, wall_index, x_build_, slot_id_, builds_, carried);
+    carried_ = static_cast<std::size_t>(carried);
+    if constexpr (HistoryArray<History>::stored) {
+      in.get(history.data, wall_history.data);
+      if (history.data.size() != partner.size() || wall_history.data.size() != wall_particle.size())
+        in.fail("the contact history does not match the lists (" + std::to_string(history.data.size()) + " for " +
+                std::to_string(partner.size()) + " pairs)");
+    }
+    if (offset.empty() ? !partner.empty() : offset.back() != partner.size())
+      in.fail("the pair list's offsets do not match its " + std::to_string(partner.size()) + " partners");
+  }
 
  private:
   using Key = std::pair<std::uint64_t, std::uint64_t>;

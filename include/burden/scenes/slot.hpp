@@ -395,6 +395,21 @@ class ScrewDischarge {
   double discharged_mass() const noexcept { return mass_; }
   std::size_t discharged_count() const noexcept { return count_; }
 
+  /// Checkpoints (io/checkpoint.hpp): the set rate, what each screw has left to take, its
+  /// random state and the counts.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(rate_, along_, budget_, along_budget_, m_ref_, mass_, static_cast<std::uint64_t>(count_));
+    out.put(rng_.state()[0], rng_.state()[1], rng_.state()[2], rng_.state()[3]);
+  }
+  template <class In>
+  void load(In& in) {
+    std::uint64_t count, st[4];
+    in.get(rate_, along_, budget_, along_budget_, m_ref_, mass_, count, st[0], st[1], st[2], st[3]);
+    count_ = static_cast<std::size_t>(count);
+    rng_.set_state(st);
+  }
+
  private:
   /// What charging particle i again needs, with its temperature where the store has one.
   template <class P>
@@ -427,6 +442,18 @@ class TopCharger {
   /// Charged spheres take this temperature, K (NaN: the solver's initial temperature); the
   /// thesis charges at 25 C.
   double feed_temperature = std::numeric_limits<double>::quiet_NaN();
+
+  /// Checkpoints (io/checkpoint.hpp): the random state and the feed temperature.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(feed_temperature, rng_.state()[0], rng_.state()[1], rng_.state()[2], rng_.state()[3]);
+  }
+  template <class In>
+  void load(In& in) {
+    std::uint64_t st[4];
+    in.get(feed_temperature, st[0], st[1], st[2], st[3]);
+    rng_.set_state(st);
+  }
 
   /// Add each removed sphere back; on_added(new_id, removed) lets the caller carry tags over.
   template <class S, class OnAdded>

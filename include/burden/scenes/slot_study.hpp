@@ -114,8 +114,41 @@ class SlotStudy {
   const solver_type& solver() const noexcept { return *solver_; }
   const SlotStudySettings& settings() const noexcept { return s_; }
   ScrewDischarge& screws() noexcept { return screws_; }
+  const ScrewDischarge& screws() const noexcept { return screws_; }
   TopCharger<Pattern>& charger() noexcept { return charger_; }
   double discharge_start() const noexcept { return t_discharge_; }
+
+  // ---- checkpoints (io/checkpoint.hpp: io::save_checkpoint(path, study), io::load_checkpoint) ----
+
+  static std::string checkpoint_composition() { return solver_type::checkpoint_composition() + "; slot study"; }
+  /// The solver's sections and "slot": the discharge's start, the screws' rate, budgets, counts
+  /// and random state, the charger's random state.
+  template <class W>
+  void save(W& w) const {
+    solver_->save(w);
+    auto& out = w.section("slot");
+    out.put(t_discharge_, s_.discharge_rate);
+    screws_.save(out);
+    charger_.save(out);
+  }
+  /// Read into a study built with the same settings and materials (the screws' rate comes from
+  /// the checkpoint).
+  template <class R>
+  void load(const R& r) {
+    auto in = r.section("slot");
+    double t_discharge, rate;
+    in.get(t_discharge, rate);
+    ScrewDischarge screws = screws_;
+    TopCharger<Pattern> charger = charger_;
+    screws.load(in);
+    charger.load(in);
+    in.finish();
+    solver_->load(r);  // the last that can throw: the study changes all at once
+    t_discharge_ = t_discharge;
+    s_.discharge_rate = rate;
+    screws_ = screws;
+    charger_ = charger;
+  }
 
   /// Pour the burden (species interleaved in proportion, each where the pattern lets it land).
   void pour() {
