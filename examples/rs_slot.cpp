@@ -12,6 +12,7 @@
 #include <burden/analysis/zones.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/burden.hpp>
+#include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/progress.hpp>
 #include <burden/io/snapshot.hpp>
@@ -25,6 +26,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <unordered_map>
 
 namespace {
@@ -59,6 +61,10 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out = "rs_slot_out";
   double progress_seconds = 5;
+  std::string checkpoint_every;  // "0.5" (simulated s) or "2000steps"; empty: none
+  double checkpoint_wall = 0;    // wall-clock s between checkpoints; 0: none
+  std::string checkpoint;        // path; empty: <out>/checkpoint.bin
+  std::string restart;           // a checkpoint to go on from
 };
 
 void apply_preset(Options& o) {
@@ -136,7 +142,44 @@ int run(const Options& o) {
 
   scenes::SlotStudy<Model> study(ss, mats);
   auto& solver = study.solver();
-  study.pour();
+  const std::string out = o.out + "/";
+  // what the run keeps beyond the study's state, for its checkpoints (section "app:rs_slot")
+  struct RunState {
+    std::int32_t phase = 0;  // 0: settling, 1: discharging
+    std::int32_t frame = 0, window = 0;
+    double rest = 1, top = 0, phi = 0, t0 = 0, next_snapshot = 0, next_window = 0;
+    std::uint64_t particles_start = 0, discharge_from = 0, history_bytes = 0, fields_bytes = 0;
+  } rs;
+  std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
+  io::VtkSeries series(out + "particles.pvd");
+  io::VtkSeries gas_series(out + "gas.pvd");
+  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  const std::vector<std::string> history_header = {"time_s", "phase", "particles", "kinetic_energy_J", "contacts",
+                                                   "max_overlap_ratio", "discharged_mass_kg", "set_mass_kg",
+                                                   "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"};
+  const std::vector<std::string> fields_header = [] {
+    auto h = analysis::SlabField::csv_header();
+    h.insert(h.begin(), "window_end_s");
+    h.push_back("zone");
+    return h;
+  }();
+  if (o.restart.empty()) {
+    study.pour();
+  } else {
+    io::load_checkpoint(o.restart, study, [&](const io::CheckpointReader& r) {
+      auto in = r.section("app:rs_slot");
+      std::vector<std::pair<std::uint64_t, int>> bands;
+      in.get(rs, bands);
+      series.load(in);
+      gas_series.load(in);
+      field.load(in);
+      in.finish();
+      band.insert(bands.begin(), bands.end());
+    });
+    std::cout << "rs_slot: restarted from " << o.restart << " at step " << solver.step_count() << ", t = "
+              << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+  }
+  const std::uint64_t first_step = solver.step_count();  // of this process (the throughput below)
   std::cout << "rs_slot: " << solver.size() << " spheres of " << o.diameter * 1e3 << " mm, slot " << g.width << " m x "
             << g.height << " m x " << g.depth << " m, law " << Model::contact::name() << ", gas "
             << (gas_on ? "on (Di Felice, " + std::to_string(ss.mesh_cells_x) + " x " + std::to_string(ss.mesh_cells_y) +
@@ -144,18 +187,59 @@ int run(const Options& o) {
                        : std::string("off"))
             << "\nrs_slot: " << solver.time_step_report().str() << "\n";
 
-  const std::string out = o.out + "/";
   io::write_walls_vtp(out + "walls.vtp", solver.walls(), solver.settings().box);
-  io::VtkSeries series(out + "particles.pvd");
-  io::VtkSeries gas_series(out + "gas.pvd");
-  io::CsvWriter history(out + "history.csv", {"time_s", "phase", "particles", "kinetic_energy_J", "contacts",
-                                              "max_overlap_ratio", "discharged_mass_kg", "set_mass_kg",
-                                              "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"});
-  std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
-  int frame = 0;
+  io::CsvWriter history = o.restart.empty()
+                              ? io::CsvWriter(out + "history.csv", history_header)
+                              : io::CsvWriter(out + "history.csv", history_header, io::CsvWriter::Resume{rs.history_bytes});
+  // fields.csv begins with the discharge
+  std::optional<io::CsvWriter> fields_csv;
+  auto open_fields_csv = [&] {
+    if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
+    else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
+  };
+  if (rs.phase == 1) open_fields_csv();
+
+  // checkpoints: every --checkpoint-every / --checkpoint-wall, and on SIGINT or SIGTERM
+  io::StopSignal stop;
+  io::CheckpointPolicy policy;
+  if (!o.checkpoint_every.empty()) policy.set_every(o.checkpoint_every);
+  policy.every_wall = o.checkpoint_wall;
+  policy.start(solver.time(), solver.step_count());
+  const std::string checkpoint_path = o.checkpoint.empty() ? out + "checkpoint.bin" : o.checkpoint;
+  auto write_checkpoint = [&] {
+    const auto w0 = std::chrono::steady_clock::now();
+    rs.history_bytes = history.bytes();
+    rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
+    const std::size_t bytes = io::save_checkpoint(checkpoint_path, study, [&](io::CheckpointWriter& w) {
+      auto& s = w.section("app:rs_slot");
+      std::vector<std::pair<std::uint64_t, int>> bands(band.begin(), band.end());
+      std::sort(bands.begin(), bands.end());
+      s.put(rs, bands);
+      series.save(s);
+      gas_series.save(s);
+      field.save(s);
+    });
+    policy.written(solver.time(), solver.step_count());
+    return std::to_string(bytes / 1024) + " KiB in " +
+           io::format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), 3) + " s";
+  };
+  // between steps: a checkpoint when due; true when a signal asks the run to stop
+  auto stop_now = [&] {
+    if (stop.requested()) return true;
+    if (policy.enabled() && policy.due(solver.time(), solver.step_count())) write_checkpoint();
+    return false;
+  };
+  auto stopped = [&] {
+    const std::string how = write_checkpoint();
+    std::cout << "\nrs_slot: " << stop.name() << " at step " << solver.step_count() << ", t = " << solver.time()
+              << " s: checkpoint written to " << checkpoint_path << " (" << how << "); go on with --restart "
+              << checkpoint_path << " and the same options\n";
+    return 0;
+  };
+
   auto snapshot = [&](const std::string& title) {
     char name[64];
-    std::snprintf(name, sizeof name, "particles_%04d", frame);
+    std::snprintf(name, sizeof name, "particles_%04d", rs.frame);
     const auto& p = solver.particles();
     std::vector<double> b(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) b[i] = band.count(p.id[i]) ? band[p.id[i]] : -1;
@@ -163,7 +247,7 @@ int run(const Options& o) {
     series.add(solver.time(), out + name + ".vtp");  // a path from here, as VtkSeries wants
     if constexpr (gas_on) {
       char gname[64];
-      std::snprintf(gname, sizeof gname, "gas_%04d.vti", frame);
+      std::snprintf(gname, sizeof gname, "gas_%04d.vti", rs.frame);
       io::write_gas_vti(out + gname, solver.gas());
       gas_series.add(solver.time(), out + gname);
     }
@@ -178,7 +262,7 @@ int run(const Options& o) {
                          return io::category(static_cast<std::size_t>(b[i]));
                        },
                        st, &solver.walls());
-    ++frame;
+    ++rs.frame;
   };
   auto gas_numbers = [&](double& inflow, double& dp, int& it) {
     inflow = dp = 0;
@@ -206,40 +290,48 @@ int run(const Options& o) {
   const auto discharge_steps = static_cast<std::uint64_t>(o.discharge_time / o.dt);
   io::Progress progress(static_cast<std::uint64_t>(o.settle_time / o.dt) + discharge_steps,
                         io::ProgressEvery::wall_seconds(o.progress_seconds));
-  const double rest = study.settle([&] {
-    record("settle", 0, 0);
-    progress.update(io::sample(solver));
-  });
-  double top = 0;
-  for (std::size_t i = 0; i < solver.size(); ++i) top = std::max(top, solver.particles().x[i].y);
-  for (std::size_t i = 0; i < solver.size(); ++i) {
-    const double y = solver.particles().x[i].y;
-    // spheres already in the screw troughs are grey; the bed's bands count from the floor up
-    band[solver.particles().id[i]] = y < 0 ? -1 : std::clamp(static_cast<int>(y / top * o.bands), 0, o.bands - 1);
+  if (rs.phase == 0) {
+    rs.rest = study.settle(
+        [&] {
+          record("settle", 0, 0);
+          progress.update(io::sample(solver));
+        },
+        stop_now);
+    if (stop.requested()) return stopped();
+    for (std::size_t i = 0; i < solver.size(); ++i) rs.top = std::max(rs.top, solver.particles().x[i].y);
+    for (std::size_t i = 0; i < solver.size(); ++i) {
+      const double y = solver.particles().x[i].y;
+      // spheres already in the screw troughs are grey; the bed's bands count from the floor up
+      band[solver.particles().id[i]] = y < 0 ? -1 : std::clamp(static_cast<int>(y / rs.top * o.bands), 0, o.bands - 1);
+    }
   }
+  const double top = rs.top;
   const analysis::Region core{{0.25 * g.width, 0.15 * top, 0}, {0.75 * g.width, 0.75 * top, g.depth}};
-  const double phi = analysis::solid_fraction(solver.particles(), solver.settings().box, core, o.diameter / 20);
-  std::cout << "rs_slot: settled at t = " << solver.time() << " s (rest measure " << rest << "), bed top " << top
-            << " m, solid fraction " << phi << " (porosity " << 1 - phi << ")\n";
-  snapshot("settled bed, t = " + io::format_number(solver.time(), 3) + " s");
+  if (rs.phase == 0) {
+    rs.phi = analysis::solid_fraction(solver.particles(), solver.settings().box, core, o.diameter / 20);
+    std::cout << "rs_slot: settled at t = " << solver.time() << " s (rest measure " << rs.rest << "), bed top " << top
+              << " m, solid fraction " << rs.phi << " (porosity " << 1 - rs.phi << ")\n";
+    snapshot("settled bed, t = " + io::format_number(solver.time(), 3) + " s");
+  }
+  const double phi = rs.phi;
 
   // 2. the gas on, discharge through the screw-tip openings, charging on the burden surface
-  const double t0 = solver.time();
-  const std::size_t particles_start = solver.size();
-  if constexpr (gas_on) {  // open the inlets now
-    auto& gs = solver.coupling().gas();
-    for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = t0;
+  if (rs.phase == 0) {
+    rs.phase = 1;
+    rs.t0 = solver.time();
+    rs.particles_start = solver.size();
+    if constexpr (gas_on) {  // open the inlets now
+      auto& gs = solver.coupling().gas();
+      for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = rs.t0;
+    }
+    rs.next_snapshot = rs.t0 + o.snapshot_every;
+    rs.next_window = rs.t0 + o.average_window;
+    rs.discharge_from = solver.step_count();
+    open_fields_csv();
   }
-  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
-  io::CsvWriter fields_csv(out + "fields.csv", [] {
-    auto h = analysis::SlabField::csv_header();
-    h.insert(h.begin(), "window_end_s");
-    h.push_back("zone");
-    return h;
-  }());
-  double next_snapshot = t0 + o.snapshot_every, next_window = t0 + o.average_window;
+  const double t0 = rs.t0;
+  const std::size_t particles_start = rs.particles_start;
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, phi);
-  int window = 0;
   // the averaged solid fields, their flow zones, and the gas, as CSV, VTK and PNG
   auto write_fields = [&](const analysis::SlabField& f) {
     const analysis::FlowZones zones(f, v_ref);
@@ -248,10 +340,10 @@ int run(const Options& o) {
       auto row = f.csv_rows()[c];
       row.insert(row.begin(), solver.time());
       row.push_back(double(zone_map[c]));
-      fields_csv.row_values(row);
+      fields_csv->row_values(row);
     }
     char tag[32];
-    std::snprintf(tag, sizeof tag, "%04d", window++);
+    std::snprintf(tag, sizeof tag, "%04d", rs.window++);
     const std::string when = "t = " + io::format_number(solver.time() - o.average_window, 3) + " .. " +
                              io::format_number(solver.time(), 3) + " s";
     io::FieldMapStyle st;
@@ -285,7 +377,7 @@ int run(const Options& o) {
     }
   };
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
-  const std::uint64_t end = solver.step_count() + discharge_steps;
+  const std::uint64_t end = rs.discharge_from + discharge_steps;
   while (solver.step_count() < end) {
     study.discharge_step([&](std::uint64_t id, const scenes::Removed& rm) {
       band[id] = -2;  // charged again on top: its own colour
@@ -296,15 +388,16 @@ int run(const Options& o) {
       record("discharge", study.screws().discharged_mass(), o.rate * (solver.time() - t0));
       field.add(solver.particles());
     }
-    if (solver.time() >= next_window - 0.5 * o.dt) {
+    if (solver.time() >= rs.next_window - 0.5 * o.dt) {
       write_fields(field);
       field.reset();
-      next_window += o.average_window;
+      rs.next_window += o.average_window;
     }
-    if (solver.time() >= next_snapshot - 0.5 * o.dt) {
+    if (solver.time() >= rs.next_snapshot - 0.5 * o.dt) {
       snapshot("discharge at " + io::format_number(o.rate, 3) + " kg/s, t = " + io::format_number(solver.time(), 3) + " s");
-      next_snapshot += o.snapshot_every;
+      rs.next_snapshot += o.snapshot_every;
     }
+    if (stop_now()) return stopped();
   }
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock0).count();
@@ -322,7 +415,7 @@ int run(const Options& o) {
             << "  preset " << o.preset << ", gas " << o.gas << ", " << solver.size() << " spheres, dt " << o.dt << " s, "
             << solver.step_count() << " steps, simulated " << solver.time() << " s\n"
             << "  run time " << wall_s << " s, "
-            << static_cast<double>(solver.step_count()) * static_cast<double>(solver.size()) / wall_s
+            << static_cast<double>(solver.step_count() - first_step) * static_cast<double>(solver.size()) / wall_s
             << " particle-steps/s on " << solver.threads() << " thread(s)\n"
             << "  time step: " << solver.time_step_report().str() << "\n"
             << "  settled solid fraction " << phi << " (sampled in the bed's core, d/20 lattice: +-0.003)\n"
@@ -381,6 +474,15 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)");
+  app.add_option("--checkpoint-wall", o.checkpoint_wall, "write a checkpoint every so many wall-clock seconds");
+  app.add_option("--checkpoint", o.checkpoint, "checkpoint file (default <out>/checkpoint.bin)");
+  app.add_option("--restart", o.restart,
+                 "go on from a checkpoint of this program, with the same options (the scene's shape is checked): the "
+                 "solver, gas, screws, charger, the height bands, the averaging window, the VTK series and history.csv "
+                 "and fields.csv (cut back to the checkpoint) all continue as if the run had not stopped; on SIGINT or "
+                 "SIGTERM the run writes a checkpoint and stops");
   CLI11_PARSE(app, argc, argv);
   try {
     apply_preset(o);

@@ -156,6 +156,22 @@ class SlabField {
   std::size_t samples() const noexcept { return samples_; }     ///< add() calls since reset()
   double total_weight() const noexcept { return weight_; }       ///< sum of their weights
   bool has_temperature() const noexcept { return has_temperature_; }
+  /// Checkpoints (io/checkpoint.hpp): the sums of the window so far, so a restarted run averages
+  /// over the same samples.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(grid_.n(0), grid_.n(1), mass_, solid_, heat_, count_, momentum_, centres_, weight_, outside_,
+            static_cast<std::uint64_t>(samples_), has_temperature_);
+  }
+  template <class In>
+  void load(In& in) {
+    in.expect("field cells along x", grid_.n(0));
+    in.expect("field cells along y", grid_.n(1));
+    std::uint64_t samples = 0;
+    in.get(mass_, solid_, heat_, count_, momentum_, centres_, weight_, outside_, samples, has_temperature_);
+    samples_ = static_cast<std::size_t>(samples);
+    if (mass_.size() != size()) in.fail("the field's sums do not match its cells");
+  }
   /// Mean number of particles per sample whose centre was outside the grid.
   double mean_outside() const noexcept { return weight_ > 0 ? outside_ / weight_ : 0.0; }
 

@@ -82,6 +82,8 @@ inline std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 
 namespace detail {
 template <class T> struct is_vector : std::false_type {};
 template <class T, class A> struct is_vector<std::vector<T, A>> : std::true_type {};
+template <class T> struct is_pair : std::false_type {};
+template <class A, class B> struct is_pair<std::pair<A, B>> : std::true_type {};
 template <class T> struct is_array : std::false_type {};
 template <class T, std::size_t N> struct is_array<std::array<T, N>> : std::true_type {};
 
@@ -94,7 +96,7 @@ inline bool little_endian() noexcept {
 }  // namespace detail
 
 /// The bytes of one section being written: put() appends values, vectors (count, then elements),
-/// strings and std::arrays of them. Only trivially copyable values go in as bytes.
+/// strings, pairs and std::arrays of them. Only trivially copyable values go in as bytes.
 class SectionOut {
  public:
   template <class... T>
@@ -121,6 +123,9 @@ class SectionOut {
       }
     } else if constexpr (detail::is_array<T>::value && !std::is_trivially_copyable_v<T>) {
       for (const auto& e : v) put_one(e);
+    } else if constexpr (detail::is_pair<T>::value) {
+      put_one(v.first);
+      put_one(v.second);
     } else {
       static_assert(std::is_trivially_copyable_v<T>, "checkpoint: only trivially copyable values are written as bytes");
       buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
@@ -200,6 +205,9 @@ class SectionIn {
       }
     } else if constexpr (detail::is_array<T>::value && !std::is_trivially_copyable_v<T>) {
       for (auto& e : v) get_one(e);
+    } else if constexpr (detail::is_pair<T>::value) {
+      get_one(v.first);
+      get_one(v.second);
     } else {
       static_assert(std::is_trivially_copyable_v<T>, "checkpoint: only trivially copyable values are read as bytes");
       need(sizeof(T), "a value");

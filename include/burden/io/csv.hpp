@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,30 @@ class CsvWriter {
       f_ << quote(header[k]);
     }
     f_ << '\n';
+  }
+
+  /// Go on with a file a checkpointed run was writing: cut it back to `bytes` (what it held at the
+  /// checkpoint: bytes()), then append; rows written after the checkpoint are dropped.
+  struct Resume {
+    std::uintmax_t bytes;
+  };
+  CsvWriter(const std::string& path, std::vector<std::string> header, Resume resume)
+      : path_(path), columns_(header.size()) {
+    if (header.empty()) throw std::invalid_argument("burden::io::CsvWriter: empty header");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec || size < resume.bytes)
+      throw std::runtime_error("burden::io::CsvWriter: cannot resume '" + path + "': it holds " +
+                               (ec ? std::string("nothing") : std::to_string(size) + " bytes") + ", the checkpoint " +
+                               std::to_string(resume.bytes));
+    std::filesystem::resize_file(path, resume.bytes);
+    f_.open(path, std::ios::app);
+    if (!f_) throw std::runtime_error("burden::io::CsvWriter: cannot open '" + path + "' for writing");
+  }
+  /// Bytes written so far (flushed): what a checkpoint records to resume the file.
+  std::uintmax_t bytes() {
+    f_.flush();
+    return static_cast<std::uintmax_t>(f_.tellp());
   }
 
   /// One row: any mix of arithmetic values and strings.

@@ -272,6 +272,20 @@ class VtkSeries {
   }
   const std::string& path() const noexcept { return path_; }
   std::size_t size() const noexcept { return entries_.size(); }
+  /// Checkpoints (io/checkpoint.hpp): the entries so far (a restarted run adds to them).
+  template <class Out>
+  void save(Out& out) const {
+    out.put(static_cast<std::uint64_t>(entries_.size()));
+    for (const Entry& e : entries_) out.put(e.time, e.file, e.part);
+  }
+  template <class In>
+  void load(In& in) {
+    const auto n = in.template read<std::uint64_t>();
+    if (n > in.left()) in.fail("truncated: " + std::to_string(n) + " series entries do not fit the section");
+    entries_.resize(n);
+    for (Entry& e : entries_) in.get(e.time, e.file, e.part);
+    write();
+  }
 
  private:
   struct Entry {

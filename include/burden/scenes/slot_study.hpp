@@ -186,17 +186,25 @@ class SlotStudy {
   /// on_sample() is called every 0.05 s of simulated time. Returns the rest measure reached.
   template <class OnSample>
   double settle(OnSample&& on_sample) {
+    return settle(on_sample, [] { return false; });
+  }
+  /// The same, asking stop() after every step: true leaves the settling unfinished (to write a
+  /// checkpoint and stop). The settling counts the solver's steps from the pour, so a study
+  /// restarted from a checkpoint taken during it settles on to the same end.
+  template <class OnSample, class Stop>
+  double settle(OnSample&& on_sample, Stop&& stop) {
     const auto steps = static_cast<std::uint64_t>(s_.settle_time / s_.dt);
     const std::uint64_t check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / s_.dt));
     const double m = mean_mass(), d = mean_diameter();
     double rest = 1;
-    for (std::uint64_t k = 0; k < steps; ++k) {
+    while (solver_->step_count() < steps) {
       solver_->step();
       if (solver_->step_count() % check == 0) {
         on_sample();
         rest = analysis::rest_measure(solver_->kinetic_energy(), solver_->size(), m, 9.81, d);
         if (solver_->time() > 1.0 && rest < s_.rest_threshold) break;
       }
+      if (stop()) return rest;
     }
     t_discharge_ = solver_->time();
     return rest;
