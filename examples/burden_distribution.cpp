@@ -62,24 +62,26 @@ int main(int argc, char** argv) {
     const bool central = burden != "uniform", uniform = burden != "central";
 
     // one settled bed per burden; every rate runs from a copy of it
+    Checkpoints checkpoints(o, "burden_distribution");
     std::optional<CentralStudy> base_c;
     std::optional<Study> base_u;
     std::uint64_t total = 0;
     if (central) {
       base_c.emplace(study_settings(o), materials(o), band);
-      pour_and_settle(*base_c, o, "burden_distribution (central)");
+      pour_and_settle(*base_c, o, "burden_distribution (central)", checkpoints, "central");
       write_burden_snapshot(out + "settled_central.png", base_c->solver(), base_c->settings().geometry,
                             "central, t = " + io::format_number(base_c->solver().time(), 3) + " s");
       total += o.rates.size() * case_steps(o, base_c->solver().time());
     }
     if (uniform) {
       base_u.emplace(study_settings(o), materials(o));
-      pour_and_settle(*base_u, o, "burden_distribution (uniform)");
+      pour_and_settle(*base_u, o, "burden_distribution (uniform)", checkpoints, "uniform");
       write_burden_snapshot(out + "settled_uniform.png", base_u->solver(), base_u->settings().geometry,
                             "uniform, t = " + io::format_number(base_u->solver().time(), 3) + " s");
       total += o.rates.size() * case_steps(o, base_u->solver().time());
     }
     Run run{o, out};
+    run.checkpoints = &checkpoints;
     run.band_lo = 0.5 * (o.width - o.band_width);
     run.band_hi = 0.5 * (o.width + o.band_width);
     io::Progress progress(total, io::ProgressEvery::wall_seconds(o.progress_seconds));
@@ -135,6 +137,9 @@ int main(int argc, char** argv) {
          "particles.pvd, gas.pvd, walls.vtp, temperature_*.png, history.csv, porosity.csv)\n";
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
+    return 0;
+  } catch (const Stopped& s) {
+    std::cout << "\nburden_distribution: " << s.message << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "burden_distribution: error: " << e.what() << "\n";

@@ -33,13 +33,15 @@ int main(int argc, char** argv) {
     const std::string header = settings_summary(o, "discharge_rate");
     std::cout << header;
 
+    Checkpoints checkpoints(o, "discharge_rate");
     Study base(study_settings(o), materials(o));
-    pour_and_settle(base, o, "discharge_rate");
+    pour_and_settle(base, o, "discharge_rate", checkpoints, "uniform");
     const std::string out = o.out + "/";
     write_burden_snapshot(out + "settled.png", base.solver(), base.settings().geometry,
                           "t = " + io::format_number(base.solver().time(), 3) + " s: ore blue, coal red");
 
     Run run{o, out};
+    run.checkpoints = &checkpoints;
     run.band_lo = 0.5 * (o.width - o.band_width);
     run.band_hi = 0.5 * (o.width + o.band_width);
     io::Progress progress(o.rates.size() * case_steps(o, base.solver().time()),
@@ -105,6 +107,9 @@ int main(int argc, char** argv) {
          "porosity.csv)\n";
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
+    return 0;
+  } catch (const Stopped& s) {
+    std::cout << "\ndischarge_rate: " << s.message << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "discharge_rate: error: " << e.what() << "\n";

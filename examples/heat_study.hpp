@@ -10,6 +10,7 @@
 
 #include <burden/analysis/fields.hpp>
 #include <burden/burden.hpp>
+#include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/io/plot.hpp>
@@ -26,6 +27,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
 #include <optional>
 #include <iostream>
 #include <sstream>
@@ -83,6 +87,10 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out;
   double progress_seconds = 5;
+  std::string checkpoint_every;  ///< "0.5" (simulated s) or "2000steps"; empty: none
+  double checkpoint_wall = 0;    ///< wall-clock s between checkpoints; 0: none
+  std::string checkpoint;        ///< path; empty: <out>/checkpoint.bin
+  std::string restart;           ///< a checkpoint to go on from
 };
 
 /// The options every heat example shares; the caller adds its own and the rates' help.
@@ -155,6 +163,16 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
   app.add_option("--out", o.out, "output folder (one per run)")->capture_default_str();
   app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)");
+  app.add_option("--checkpoint-wall", o.checkpoint_wall, "write a checkpoint every so many wall-clock seconds");
+  app.add_option("--checkpoint", o.checkpoint, "checkpoint file (default <out>/checkpoint.bin)");
+  app.add_option("--restart", o.restart,
+                 "go on from a checkpoint of this program, with the same options (the scene's shape is checked). It "
+                 "holds the settled bed(s), the finished cases' results and the running case (study, curves, energy "
+                 "books, averaging window, VTK series; its history.csv is cut back to the checkpoint): the curves, "
+                 "tables and figures come out as from an uninterrupted run (run times aside). On SIGINT or SIGTERM "
+                 "the run writes a checkpoint and stops");
 }
 
 inline MaterialTable materials(const Options& o);
@@ -454,6 +472,145 @@ inline std::uint64_t case_steps(const Options& o, double t_settled) {
   return static_cast<std::uint64_t>(std::max(0.0, std::round((o.end_time - t_settled) / o.dt)));
 }
 
+// ---------------------------------------------------------------- checkpoints
+
+/// An image in a checkpoint (the cases' last snapshots go into the run's figures).
+template <class Out>
+void save_image(Out& out, const io::Image& img) {
+  std::vector<io::Rgb> px;
+  px.reserve(static_cast<std::size_t>(img.width()) * static_cast<std::size_t>(img.height()));
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) px.push_back(img.at(x, y));
+  out.put(img.width(), img.height(), px);
+}
+template <class In>
+io::Image load_image(In& in) {
+  int w = 0, h = 0;
+  std::vector<io::Rgb> px;
+  in.get(w, h, px);
+  if (w < 0 || h < 0 || px.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h))
+    in.fail("an image's pixels do not match its size");
+  io::Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) img.set(x, y, px[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + x]);
+  return img;
+}
+template <class Out>
+void save_case(Out& out, const CaseResult& c) {
+  out.put(c.name, c.label, c.folder, c.burden, c.rate, c.t, c.t_gas, c.T_mean, c.T_centre, c.T_outer, c.her,
+          c.t_discharge, c.t_gas_on, c.t_end, c.discharged, c.discharged_T_sum, c.max_mass);
+  out.put(static_cast<std::uint64_t>(c.discharged_count), static_cast<std::uint64_t>(c.particles_start),
+          static_cast<std::uint64_t>(c.particles_end), static_cast<std::uint64_t>(c.ore_start),
+          static_cast<std::uint64_t>(c.ore_end));
+  out.put(c.energy, c.her_total, c.porosity, c.nx, c.ny, c.wall_s, c.particle_steps);
+  save_image(out, c.final_temperature);
+  save_image(out, c.final_burden);
+}
+template <class In>
+CaseResult load_case(In& in) {
+  CaseResult c;
+  in.get(c.name, c.label, c.folder, c.burden, c.rate, c.t, c.t_gas, c.T_mean, c.T_centre, c.T_outer, c.her,
+         c.t_discharge, c.t_gas_on, c.t_end, c.discharged, c.discharged_T_sum, c.max_mass);
+  std::uint64_t n[5];
+  in.get(n[0], n[1], n[2], n[3], n[4]);
+  c.discharged_count = n[0];
+  c.particles_start = n[1];
+  c.particles_end = n[2];
+  c.ore_start = n[3];
+  c.ore_end = n[4];
+  in.get(c.energy, c.her_total, c.porosity, c.nx, c.ny, c.wall_s, c.particle_steps);
+  c.final_temperature = load_image(in);
+  c.final_burden = load_image(in);
+  return c;
+}
+
+/// Thrown once the checkpoint that SIGINT or SIGTERM asked for is written: main() prints the
+/// message and stops.
+struct Stopped {
+  std::string message;
+};
+
+/// The run's checkpoints, one file (--checkpoint, default <out>/checkpoint.bin): each settled bed
+/// (sections "bed:<burden>." and "app:bed:<burden>"), the finished cases' results ("app:cases")
+/// and the running case: its study ("case.") and its curves, energy books, averaging window and
+/// output series ("app:case"). Written every --checkpoint-every or --checkpoint-wall and on
+/// SIGINT or SIGTERM; --restart reads one back, and the run goes on as if it had not stopped.
+class Checkpoints {
+ public:
+  /// `program` goes into the composition: one heat study does not restart from another's file.
+  Checkpoints(const Options& o, const std::string& program)
+      : path_(o.checkpoint.empty() ? o.out + "/checkpoint.bin" : o.checkpoint),
+        composition_(Study::checkpoint_composition() + "; " + program) {
+    if (!o.checkpoint_every.empty()) policy_.set_every(o.checkpoint_every);
+    policy_.every_wall = o.checkpoint_wall;
+    if (!o.restart.empty()) {
+      from_.emplace(o.restart);
+      from_->require_composition(composition_);
+      auto in = from_->section("app:cases");
+      const auto n = in.read<std::uint64_t>();
+      for (std::uint64_t k = 0; k < n; ++k) finished.push_back(load_case(in));
+      in.finish();
+      loaded_ = finished.size();
+    }
+    add("cases", [this](io::CheckpointWriter& w) {
+      auto& out = w.section("app:cases");
+      out.put(static_cast<std::uint64_t>(finished.size()));
+      for (const auto& c : finished) save_case(out, c);
+    });
+  }
+  Checkpoints(const Checkpoints&) = delete;
+
+  /// The checkpoint being restarted from, or null.
+  const io::CheckpointReader* restart() const noexcept { return from_ ? &*from_ : nullptr; }
+  const std::string& path() const noexcept { return path_; }
+  /// A part of the state: while registered, it writes its sections into every checkpoint.
+  void add(const std::string& key, std::function<void(io::CheckpointWriter&)> part) {
+    parts_.emplace_back(key, std::move(part));
+  }
+  void remove(const std::string& key) {
+    std::erase_if(parts_, [&](const auto& p) { return p.first == key; });
+  }
+  /// A study starts running (the policy counts from its time and step).
+  void started(double time, std::uint64_t step) { policy_.start(time, step); }
+  /// Between two steps of the running study: a checkpoint when one is due; after a stop signal, a
+  /// last one, then Stopped.
+  void between_steps(double time, std::uint64_t step) {
+    if (stop_.requested()) {
+      const std::string how = write();
+      throw Stopped{std::string(stop_.name()) + " at t = " + io::format_number(time, 6) + " s (step " +
+                    std::to_string(step) + "): checkpoint written to " + path_ + " (" + how + "); go on with --restart " +
+                    path_ + " and the same options"};
+    }
+    if (policy_.enabled() && policy_.due(time, step)) {
+      write();
+      policy_.written(time, step);
+    }
+  }
+  std::string write() {
+    const auto w0 = std::chrono::steady_clock::now();
+    io::CheckpointWriter w(composition_);
+    for (const auto& p : parts_) p.second(w);
+    const std::string b = w.bytes();
+    io::write_file_atomic(path_, b);
+    return std::to_string(b.size() / 1024) + " KiB in " +
+           io::format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), 3) + " s";
+  }
+
+  /// Case `index` of the run is the one the checkpoint being restarted from was running.
+  bool resumes_case(std::size_t index) const { return from_ && index == loaded_ && from_->has("app:case"); }
+
+  std::vector<CaseResult> finished;  ///< the cases run to their end, in order
+  std::map<std::string, bool> settled;  ///< per burden: its bed has settled
+
+ private:
+  std::string path_, composition_;
+  io::StopSignal stop_;
+  io::CheckpointPolicy policy_;
+  std::optional<io::CheckpointReader> from_;
+  std::size_t loaded_ = 0;  // finished cases read from it
+  std::vector<std::pair<std::string, std::function<void(io::CheckpointWriter&)>>> parts_;
+};
+
 /// Everything a run shares across its cases.
 struct Run {
   const Options& o;
@@ -461,12 +618,16 @@ struct Run {
   io::Progress* progress = nullptr;
   std::uint64_t steps_before = 0;  ///< steps of the cases already run (for the progress line)
   double band_lo = 0, band_hi = 0; ///< m, the central band (the "centre" of the curves)
+  Checkpoints* checkpoints = nullptr;
+  std::size_t case_index = 0;      ///< of the next case, over the whole run
 };
 
 /// Run one case: `study` is a copy of the settled bed at the case's rate. Writes the case's
 /// folder (history.csv, porosity.csv, particles.pvd, gas.pvd, walls.vtp, temperature_*.png).
+/// `resume`: go on with the case of the checkpoint being restarted from, whose study is in
+/// `study` already.
 template <class StudyT>
-CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
+CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) {
   const Options& o = run.o;
   auto& solver = study.solver();
   const auto& g = study.settings().geometry;
@@ -476,50 +637,90 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
   std::vector<double> cp;
   for (std::size_t k = 0; k < solver.materials().size(); ++k) cp.push_back(solver.materials()[k].heat_capacity);
 
-  // the hot gas: at --gas-start, or now if the bed settled later
-  c.t_discharge = solver.time();
-  c.t_gas_on = std::max(o.gas_start, c.t_discharge);
-  {
+  // the case's state beyond its study's, in the checkpoints ("app:case")
+  struct CaseState {
+    std::uint64_t first = 0, exchanges = 0, hist_bytes = 0;
+    std::int32_t frame = 0;
+    double t_last = 0;
+    double wall_s = 0;  // run time of the case before this process
+    heat::HeatRates her0, her_last;
+  } cs;
+  io::VtkSeries series(dir + "particles.pvd"), gas_series(dir + "gas.pvd");
+  analysis::SlabField field(study.settings().mesh_cells_x, study.settings().mesh_cells_y, {0, 0, 0},
+                            {g.width, g.height, g.depth});
+  if (resume) {
+    auto in = run.checkpoints->restart()->section("app:case");
+    c = load_case(in);
+    in.get(cs);
+    series.load(in);
+    gas_series.load(in);
+    field.load(in);
+    in.finish();
+  } else {
+    // the hot gas: at --gas-start, or now if the bed settled later
+    c.t_discharge = solver.time();
+    c.t_gas_on = std::max(o.gas_start, c.t_discharge);
     auto& gs = solver.coupling().gas();
     for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = c.t_gas_on;
+    cs.first = solver.step_count();
   }
-  const std::uint64_t first = solver.step_count();
+  const std::uint64_t first = cs.first;
   const std::uint64_t steps = case_steps(o, c.t_discharge);
   const std::uint64_t end = first + steps;
   const auto& p = solver.particles();
-  for (std::size_t i = 0; i < p.size(); ++i) c.max_mass = std::max(c.max_mass, p.mass[i]);
-  c.particles_start = p.size();
-  c.ore_start = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
   Ledger& E = c.energy;
-  E.particles_start = particle_enthalpy(p, cp);
-  E.flight_start = heat_in_flight(solver, o);
-  const heat::HeatRates her0 = solver.thermal().totals();
-  heat::HeatRates her_last = her0;
-  double t_last = solver.time();
-  std::uint64_t exchanges = solver.coupling().exchanges();
+  if (!resume) {
+    for (std::size_t i = 0; i < p.size(); ++i) c.max_mass = std::max(c.max_mass, p.mass[i]);
+    c.particles_start = p.size();
+    c.ore_start = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
+    E.particles_start = particle_enthalpy(p, cp);
+    E.flight_start = heat_in_flight(solver, o);
+    cs.her0 = cs.her_last = solver.thermal().totals();
+    cs.t_last = solver.time();
+    cs.exchanges = solver.coupling().exchanges();
+  }
+  const heat::HeatRates her0 = cs.her0;
   const double dt_gas = o.dt * o.coupling_interval;
 
   io::write_walls_vtp(dir + "walls.vtp", solver.walls(), solver.settings().box);
-  io::VtkSeries series(dir + "particles.pvd"), gas_series(dir + "gas.pvd");
-  io::CsvWriter hist(dir + "history.csv",
-                     {"time_s", "time_since_gas_s", "mean_T_K", "centre_T_K", "outer_T_K", "particles",
-                      "discharged_mass_kg", "set_mass_kg", "gas_inlet_kg_s", "gas_outlet_T_K", "her_convection_W",
-                      "her_conduction_W", "her_radiation_W", "gas_iterations"});
-  analysis::SlabField field(study.settings().mesh_cells_x, study.settings().mesh_cells_y, {0, 0, 0},
-                            {g.width, g.height, g.depth});
+  const std::vector<std::string> hist_header = {
+      "time_s", "time_since_gas_s", "mean_T_K", "centre_T_K", "outer_T_K", "particles", "discharged_mass_kg",
+      "set_mass_kg", "gas_inlet_kg_s", "gas_outlet_T_K", "her_convection_W", "her_conduction_W", "her_radiation_W",
+      "gas_iterations"};
+  io::CsvWriter hist = resume ? io::CsvWriter(dir + "history.csv", hist_header, io::CsvWriter::Resume{cs.hist_bytes})
+                              : io::CsvWriter(dir + "history.csv", hist_header);
+  // while the case runs, it is in every checkpoint
+  run.checkpoints->add("case", [&](io::CheckpointWriter& w) {
+    io::PrefixedWriter pw(w, "case.");
+    study.save(pw);
+    cs.hist_bytes = hist.bytes();
+    const double wall_before = cs.wall_s;
+    cs.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    auto& out = w.section("app:case");
+    save_case(out, c);
+    out.put(cs);
+    series.save(out);
+    gas_series.save(out);
+    field.save(out);
+    cs.wall_s = wall_before;
+  });
+  struct Unregister {
+    Checkpoints* ck;
+    ~Unregister() { ck->remove("case"); }
+  } unregister{run.checkpoints};
+  run.checkpoints->started(solver.time(), solver.step_count());
   const io::ColorBarSpec bar = temperature_bar(o);
-  int frame = 0;
   auto snapshot = [&] {
     char name[64];
-    std::snprintf(name, sizeof name, "particles_%04d.vtp", frame);
+    std::snprintf(name, sizeof name, "particles_%04d.vtp", cs.frame);
     io::write_particles_vtp(dir + name, p);
     series.add(solver.time(), dir + name);
-    std::snprintf(name, sizeof name, "gas_%04d.vti", frame);
+    std::snprintf(name, sizeof name, "gas_%04d.vti", cs.frame);
     io::write_gas_vti(dir + name, solver.gas());
     gas_series.add(solver.time(), dir + name);
     const io::SnapshotStyle st = slot_style(g, bed_top(solver), "t = " + io::format_number(solver.time(), 4) + " s");
     const auto& T = p.template get<field::Temperature>();
-    std::snprintf(name, sizeof name, "temperature_%04d.png", frame);
+    std::snprintf(name, sizeof name, "temperature_%04d.png", cs.frame);
     c.final_temperature = with_caption(
         with_colour_bar(io::render_snapshot(p, io::colour_by([&](std::size_t i) { return T[i] - kelvin; }, bar.vmin,
                                                              bar.vmax, io::turbo),
@@ -527,7 +728,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
                         bar, 2 * st.text_scale * 6 + io::text_height(st.text_scale)),
         c.label);
     io::write_png(dir + name, c.final_temperature);
-    ++frame;
+    ++cs.frame;
   };
   // the bed: the spheres above the floor (the stock in the screw troughs, our reading of the
   // screws' casing, is left out), mass-weighted
@@ -552,15 +753,15 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
     const heat::HeatRates now = solver.thermal().totals();
     HerSample h;
     h.t = t;
-    const double inv = t > t_last ? 1 / (t - t_last) : 0.0;
-    h.rate.convection = (now.convection - her_last.convection) * inv;
-    h.rate.static_conduction = (now.static_conduction - her_last.static_conduction) * inv;
-    h.rate.collisional = (now.collisional - her_last.collisional) * inv;
-    h.rate.pfp = (now.pfp - her_last.pfp) * inv;
-    h.rate.radiation = (now.radiation - her_last.radiation) * inv;
+    const double inv = t > cs.t_last ? 1 / (t - cs.t_last) : 0.0;
+    h.rate.convection = (now.convection - cs.her_last.convection) * inv;
+    h.rate.static_conduction = (now.static_conduction - cs.her_last.static_conduction) * inv;
+    h.rate.collisional = (now.collisional - cs.her_last.collisional) * inv;
+    h.rate.pfp = (now.pfp - cs.her_last.pfp) * inv;
+    h.rate.radiation = (now.radiation - cs.her_last.radiation) * inv;
     c.her.push_back(h);
-    her_last = now;
-    t_last = t;
+    cs.her_last = now;
+    cs.t_last = t;
     const auto& gr = solver.coupling().last_report().gas;
     const double out_T = gr.outlet_mass_flow > 0 ? gr.enthalpy_out / (gr.outlet_mass_flow * o.gas_heat_capacity) : 0.0;
     hist.row(t, t - c.t_gas_on, c.T_mean.back(), c.T_centre.back(), c.T_outer.back(), p.size(),
@@ -569,9 +770,9 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
   };
   std::cout << "case " << c.label << ": " << steps << " steps from t = " << io::format_number(c.t_discharge, 4)
             << " s to " << io::format_number(o.end_time, 4) << " s, hot gas from t = " << io::format_number(c.t_gas_on, 4)
-            << " s\n";
+            << " s" << (resume ? ", restarted at t = " + io::format_number(solver.time(), 6) + " s" : "") << "\n";
 
-  sample();  // the start
+  if (!resume) sample();  // the start
   const auto every = [&](double dt) { return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(dt / o.dt))); };
   const std::uint64_t sample_every = every(o.sample_every), snapshot_every = every(o.snapshot_every),
                       field_every = every(std::min(0.05, o.average_window));
@@ -583,8 +784,8 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
       E.charged += rm.mass * cp[rm.material] * o.start_temperature;
       c.discharged_T_sum += rm.mass * rm.temperature;
     });
-    if (solver.coupling().exchanges() != exchanges) {
-      exchanges = solver.coupling().exchanges();
+    if (solver.coupling().exchanges() != cs.exchanges) {
+      cs.exchanges = solver.coupling().exchanges();
       const auto& gr = solver.coupling().last_report().gas;
       E.in += gr.enthalpy_in * dt_gas;
       E.out += gr.enthalpy_out * dt_gas;
@@ -600,6 +801,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
       ps.step = run.steps_before + k;
       run.progress->update(ps);
     }
+    if (solver.step_count() < end) run.checkpoints->between_steps(solver.time(), solver.step_count());
   }
   run.steps_before += steps;
   c.t_end = solver.time();
@@ -626,7 +828,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c) {
       if (field.solid_fraction(k) >= 0.4) c.porosity[k] = 1 - field.solid_fraction(k);
   field.write_csv(dir + "porosity.csv");
   c.final_burden = with_caption(render_burden(solver, g, "t = " + io::format_number(solver.time(), 4) + " s"), c.label);
-  c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  c.wall_s = cs.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   c.particle_steps = double(steps) * double(p.size());
   return c;
 }
@@ -845,27 +1047,66 @@ inline std::string rate_label(const Options& o, std::size_t k) {
 template <class StudyT>
 std::vector<CaseResult> run_rates(const StudyT& base, Run& run, const std::string& burden, const std::string& prefix) {
   std::vector<CaseResult> out;
+  Checkpoints& ck = *run.checkpoints;
   for (std::size_t k = 0; k < run.o.rates.size(); ++k) {
-    StudyT s(base, run.o.rates[k]);
     CaseResult c;
     c.burden = burden;
     c.rate = run.o.rates[k];
     c.name = prefix + "rate_" + io::format_number(c.rate, 4);
     c.label = (prefix.empty() ? "" : burden + ", ") + rate_label(run.o, k);
     c.folder = run.out + c.name;
-    out.push_back(run_case(s, run, std::move(c)));
+    const std::size_t index = run.case_index++;
+    if (index < ck.finished.size()) {  // run to its end before the restart
+      std::cout << "case " << c.label << ": finished before the restart (its results are in the checkpoint)\n";
+      out.push_back(ck.finished[index]);
+      run.steps_before += case_steps(run.o, out.back().t_discharge);
+      continue;
+    }
+    StudyT s(base, run.o.rates[k]);
+    const bool resume = ck.resumes_case(index);
+    if (resume) {
+      const io::PrefixedReader r(*ck.restart(), "case.");
+      s.load(r);
+    }
+    out.push_back(run_case(s, run, std::move(c), resume));
+    ck.finished.push_back(out.back());
   }
   return out;
 }
 
-/// Pour and settle a study, with a progress line; returns the rest measure reached.
+/// Pour and settle a study, with a progress line; returns the rest measure reached (NaN for a
+/// bed that had settled before the restart). `burden` names the bed in the checkpoints.
 template <class StudyT>
-double pour_and_settle(StudyT& study, const Options& o, const std::string& program) {
+double pour_and_settle(StudyT& study, const Options& o, const std::string& program, Checkpoints& ck,
+                       const std::string& burden) {
   auto& solver = study.solver();
-  study.pour();
-  std::cout << program << ": " << solver.size() << " spheres poured; " << solver.time_step_report().str() << "\n";
+  bool& settled = ck.settled[burden];
+  ck.add("bed:" + burden, [&study, &settled, burden](io::CheckpointWriter& w) {
+    io::PrefixedWriter pw(w, "bed:" + burden + ".");
+    study.save(pw);
+    w.section("app:bed:" + burden).put(settled);
+  });
+  if (const io::CheckpointReader* from = ck.restart(); from && from->has("app:bed:" + burden)) {
+    const io::PrefixedReader r(*from, "bed:" + burden + ".");
+    study.load(r);
+    auto in = from->section("app:bed:" + burden);
+    in.get(settled);
+    in.finish();
+    std::cout << program << ": restarted from " << from->path() << ": "
+              << (settled ? "the settled bed" : "settling, at t = " + io::format_number(solver.time(), 6) + " s") << "\n";
+    if (settled) return std::numeric_limits<double>::quiet_NaN();
+  } else {
+    study.pour();
+    std::cout << program << ": " << solver.size() << " spheres poured; " << solver.time_step_report().str() << "\n";
+  }
   io::Progress progress(static_cast<std::uint64_t>(o.settle_time / o.dt), io::ProgressEvery::wall_seconds(o.progress_seconds));
-  const double rest = study.settle([&] { progress.update(io::sample(solver)); });
+  ck.started(solver.time(), solver.step_count());
+  const double rest = study.settle([&] { progress.update(io::sample(solver)); },
+                                   [&] {
+                                     ck.between_steps(solver.time(), solver.step_count());
+                                     return false;
+                                   });
+  settled = true;
   std::cout << program << ": settled at t = " << io::format_number(solver.time(), 4) << " s (rest measure "
             << io::format_number(rest, 3) << "), bed top " << io::format_number(bed_top(solver), 3) << " m\n";
   return rest;

@@ -420,6 +420,29 @@ class CheckpointReader {
   std::vector<Entry> entries_;
 };
 
+/// Sections under a name prefix: several states of one type in one file (a study's settled bed,
+/// "bed.", and the case running from a copy of it, "case."). Pass these where a state's save()
+/// and load() take the writer and the reader.
+class PrefixedWriter {
+ public:
+  PrefixedWriter(CheckpointWriter& w, std::string prefix) : w_(w), prefix_(std::move(prefix)) {}
+  SectionOut& section(const std::string& name) { return w_.section(prefix_ + name); }
+
+ private:
+  CheckpointWriter& w_;
+  std::string prefix_;
+};
+class PrefixedReader {
+ public:
+  PrefixedReader(const CheckpointReader& r, std::string prefix) : r_(r), prefix_(std::move(prefix)) {}
+  SectionIn section(std::string_view name) const { return r_.section(prefix_ + std::string(name)); }
+  bool has(std::string_view name) const { return r_.has(prefix_ + std::string(name)); }
+
+ private:
+  const CheckpointReader& r_;
+  std::string prefix_;
+};
+
 /// What save_checkpoint and load_checkpoint work with: a state that names its composition and
 /// writes and reads its own sections (Solver<Model>, scenes::SlotStudy).
 template <class T>
