@@ -65,4 +65,17 @@ if(BURDEN_BUILD_TESTS)
     --csv central_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --csv uniform_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --pvd central_rate_18.07/particles.pvd --pvd uniform_rate_18.07/gas.pvd)
+
+  # Restarts: each example with checkpoints every 2000 steps, then again from its last one; every
+  # output file must come out the same (run_restart_test.cmake).
+  foreach(name rs_slot discharge_rate burden_distribution)
+    set(_args "--preset|tiny|--threads|1|--progress-seconds|30|--checkpoint-every|2000steps")
+    if(NOT name STREQUAL "rs_slot")
+      set(_args "${_args}|--rates|4.518,5.0")
+    endif()
+    add_test(NAME "example: ${name} tiny restart"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/${name}_restart
+                     "-DARGS=${_args}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
+    set_tests_properties("example: ${name} tiny restart" PROPERTIES LABELS "example;slow" TIMEOUT 300)
+  endforeach()
 endif()

@@ -405,7 +405,7 @@ TEST_CASE("checkpoint: an application's own sections travel with the state", "[i
   CHECK(v == series);
 }
 
-TEST_CASE("checkpoint: SIGINT and SIGTERM set the stop flag; the policy says when one is due", "[io][checkpoint]") {
+TEST_CASE("checkpoint: SIGINT and SIGTERM set the stop flag, the policy says when one is due", "[io][checkpoint]") {
   {
     io::StopSignal stop;
     CHECK_FALSE(stop.requested());
