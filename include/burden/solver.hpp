@@ -383,9 +383,11 @@ class Solver {
     for (std::size_t k = 0; k < materials_.size(); ++k) sc.put(materials_[k].density);
     w.section("solver").put(time_, step_, next_id_, skin_, builds_since_sort_, prepared_, dirty_, stats_);
     auto& ps = w.section("particles");
+    ps.reserve(p_.size() * particles_type::bytes_per_particle() + 1024);
     ps.put(static_cast<std::uint64_t>(p_.size()));
     p_.for_each_array([&](const auto& a) { ps.put(a); });
-    lists_.save(w.section("contacts"));
+    lists_.save(w.section("contacts").reserve(lists_.pair_count() * (4 + sizeof(history_type)) +
+                                              p_.size() * (4 + 8 + sizeof(Vec3)) + 1024));
     if constexpr (has_gas) {
       auto& gas = w.section("gas");
       coupling_.save(gas, w.section("coupling"));

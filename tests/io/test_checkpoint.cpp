@@ -158,6 +158,24 @@ std::string refusal(const std::string& path, T& s) {
 TEST_CASE("checkpoint: CRC-32 is zlib's, sections read back what was put", "[io][checkpoint]") {
   CHECK(io::crc32("123456789", 9) == 0xCBF43926u);
   CHECK(io::crc32("", 0) == 0u);
+  {  // eight bytes a step against the bitwise definition, at every length and alignment
+    std::vector<unsigned char> b(300);
+    std::uint32_t x = 12345;
+    for (auto& c : b) c = static_cast<unsigned char>((x = x * 1103515245u + 12345u) >> 24);
+    auto bitwise = [](const unsigned char* p, std::size_t n) {
+      std::uint32_t c = 0xFFFFFFFFu;
+      for (std::size_t k = 0; k < n; ++k) {
+        c ^= p[k];
+        for (int i = 0; i < 8; ++i) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      }
+      return ~c;
+    };
+    bool same = true;
+    for (std::size_t at = 0; at < 9; ++at)
+      for (std::size_t n = 0; n + at <= b.size(); n += 7) same = same && io::crc32(b.data() + at, n) == bitwise(b.data() + at, n);
+    CHECK(same);
+    CHECK(io::crc32(b.data() + 100, 200, io::crc32(b.data(), 100)) == io::crc32(b.data(), 300));  // chained
+  }
   io::SectionOut out;
   const std::vector<double> v{1.5, -0.0, 1e-300};
   const std::array<std::vector<int>, 2> av{std::vector<int>{1, 2}, std::vector<int>{}};

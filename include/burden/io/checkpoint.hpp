@@ -65,18 +65,29 @@ inline constexpr char checkpoint_magic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 
 /// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib's crc32(): crc32("123456789")
 /// is 0xCBF43926. Chain calls by passing the last result.
 inline std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0) noexcept {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
+  // slicing by 8 (eight tables, eight bytes a step): a checkpoint of 10 MB is checked in ~10 ms
+  static const std::array<std::array<std::uint32_t, 256>, 8> t = [] {
+    std::array<std::array<std::uint32_t, 256>, 8> tab{};
     for (std::uint32_t k = 0; k < 256; ++k) {
       std::uint32_t c = k;
       for (int b = 0; b < 8; ++b) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[k] = c;
+      tab[0][k] = c;
     }
-    return t;
+    for (std::uint32_t k = 0; k < 256; ++k)
+      for (int s = 1; s < 8; ++s) tab[s][k] = (tab[s - 1][k] >> 8) ^ tab[0][tab[s - 1][k] & 0xFFu];
+    return tab;
   }();
   const auto* p = static_cast<const unsigned char*>(data);
   crc = ~crc;
-  for (std::size_t k = 0; k < n; ++k) crc = table[(crc ^ p[k]) & 0xFFu] ^ (crc >> 8);
+  for (; n >= 8; n -= 8, p += 8) {  // little-endian words (the format is little-endian only)
+    std::uint32_t lo, hi;
+    std::memcpy(&lo, p, 4);
+    std::memcpy(&hi, p + 4, 4);
+    lo ^= crc;
+    crc = t[7][lo & 0xFFu] ^ t[6][(lo >> 8) & 0xFFu] ^ t[5][(lo >> 16) & 0xFFu] ^ t[4][lo >> 24] ^
+          t[3][hi & 0xFFu] ^ t[2][(hi >> 8) & 0xFFu] ^ t[1][(hi >> 16) & 0xFFu] ^ t[0][hi >> 24];
+  }
+  for (; n > 0; --n) crc = t[0][(crc ^ *p++) & 0xFFu] ^ (crc >> 8);
   return ~crc;
 }
 
@@ -106,6 +117,11 @@ class SectionOut {
     return *this;
   }
   const std::string& bytes() const noexcept { return buf_; }
+  /// Room for n bytes (a section that knows its size grows without copies).
+  SectionOut& reserve(std::size_t n) {
+    buf_.reserve(n);
+    return *this;
+  }
 
  private:
   template <class T>
@@ -227,29 +243,34 @@ class SectionIn {
 /// tests' failure point, or a progress report.
 using WriteHook = std::function<void(std::size_t written, std::size_t total)>;
 
-/// Write `bytes` to `path` atomically: to <path>.tmp, fsync, rename over <path>, fsync the
-/// folder. Throws CheckpointError (section "file") on any failure; the old <path> stays.
-inline void write_file_atomic(const std::string& path, const std::string& bytes, const WriteHook& hook = {}) {
+/// Write the `pieces`, one after the other, to `path` atomically: to <path>.tmp, fsync, rename
+/// over <path>, fsync the folder. Throws CheckpointError (section "file") on any failure; the old
+/// <path> stays.
+inline void write_file_atomic(const std::string& path, const std::vector<std::string_view>& pieces,
+                              const WriteHook& hook = {}) {
   const std::string tmp = path + ".tmp";
   auto sys_fail = [&](const std::string& what) {
     throw CheckpointError(path, "file", what + " '" + tmp + "': " + std::strerror(errno));
   };
+  std::size_t total = 0;
+  for (const auto& p : pieces) total += p.size();
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) sys_fail("cannot create");
   try {
     constexpr std::size_t chunk = 1 << 16;
     std::size_t done = 0;
-    while (done < bytes.size()) {
-      if (hook) hook(done, bytes.size());
-      const std::size_t n = std::min(chunk, bytes.size() - done);
-      const ssize_t w = ::write(fd, bytes.data() + done, n);
-      if (w < 0) {
-        if (errno == EINTR) continue;
-        sys_fail("cannot write");
+    for (const auto& p : pieces)
+      for (std::size_t at = 0; at < p.size();) {
+        if (hook) hook(done, total);
+        const ssize_t w = ::write(fd, p.data() + at, std::min(chunk, p.size() - at));
+        if (w < 0) {
+          if (errno == EINTR) continue;
+          sys_fail("cannot write");
+        }
+        at += static_cast<std::size_t>(w);
+        done += static_cast<std::size_t>(w);
       }
-      done += static_cast<std::size_t>(w);
-    }
-    if (hook) hook(done, bytes.size());
+    if (hook) hook(done, total);
     if (::fsync(fd) != 0) sys_fail("cannot sync");
   } catch (...) {
     ::close(fd);
@@ -275,6 +296,9 @@ inline void write_file_atomic(const std::string& path, const std::string& bytes,
     ::close(dfd);
   }
 }
+inline void write_file_atomic(const std::string& path, std::string_view bytes, const WriteHook& hook = {}) {
+  write_file_atomic(path, std::vector<std::string_view>{bytes}, hook);
+}
 
 /// A checkpoint being assembled: named sections, then write() or bytes().
 class CheckpointWriter {
@@ -292,6 +316,27 @@ class CheckpointWriter {
 
   /// The whole file.
   std::string bytes() const {
+    std::string out = head();
+    for (const auto& s : sections_) out += s.second.bytes();
+    return out;
+  }
+  /// Write atomically to `path` (write_file_atomic: the sections straight from their buffers).
+  /// Returns the file's size in bytes.
+  std::size_t write(const std::string& path, const WriteHook& hook = {}) const {
+    const std::string h = head();
+    std::vector<std::string_view> pieces{h};
+    std::size_t total = h.size();
+    for (const auto& s : sections_) {
+      pieces.emplace_back(s.second.bytes());
+      total += s.second.bytes().size();
+    }
+    write_file_atomic(path, pieces, hook);
+    return total;
+  }
+
+ private:
+  /// Everything before the payload: the fixed part, the header and its CRC.
+  std::string head() const {
     SectionOut header;
     header.put(composition_, static_cast<std::uint32_t>(sections_.size()));
     std::uint64_t offset = 0;
@@ -303,19 +348,10 @@ class CheckpointWriter {
     SectionOut head;
     for (char c : checkpoint_magic) head.put(c);
     head.put(checkpoint_format_version, std::uint32_t{0x01020304}, static_cast<std::uint64_t>(header.bytes().size()));
-    std::string out = head.bytes() + header.bytes();
     SectionOut crc;
     crc.put(crc32(header.bytes().data(), header.bytes().size()));
-    out += crc.bytes();
-    out.reserve(out.size() + offset);
-    for (const auto& s : sections_) out += s.second.bytes();
-    return out;
+    return head.bytes() + header.bytes() + crc.bytes();
   }
-
-  /// Write atomically to `path` (write_file_atomic).
-  void write(const std::string& path, const WriteHook& hook = {}) const { write_file_atomic(path, bytes(), hook); }
-
- private:
   std::string composition_;
   std::deque<std::pair<std::string, SectionOut>> sections_;  // a deque: section() references stay valid
 };
@@ -332,11 +368,13 @@ class CheckpointReader {
 
   explicit CheckpointReader(std::string path) : path_(std::move(path)) {
     {
-      std::ifstream f(path_, std::ios::binary);
+      std::ifstream f(path_, std::ios::binary | std::ios::ate);
       if (!f) throw CheckpointError(path_, "file", std::string("cannot open: ") + std::strerror(errno));
-      std::ostringstream s;
-      s << f.rdbuf();
-      data_ = s.str();
+      const auto size = static_cast<std::size_t>(f.tellg());
+      f.seekg(0);
+      data_.resize(size);
+      if (!f.read(data_.data(), static_cast<std::streamsize>(size)))
+        throw CheckpointError(path_, "file", "cannot read its " + std::to_string(size) + " bytes");
     }
     constexpr std::size_t fixed = 24;
     if (data_.size() < fixed)
@@ -462,9 +500,7 @@ std::size_t save_checkpoint(const std::string& path, const T& state,
   CheckpointWriter w(state.checkpoint_composition());
   state.save(w);
   if (extra) extra(w);
-  const std::string b = w.bytes();
-  write_file_atomic(path, b, hook);
-  return b.size();
+  return w.write(path, hook);
 }
 
 /// Read `path` into `state` (built as the checkpointed scene was: same materials, walls,
