@@ -533,7 +533,8 @@ class StopSignal {
     struct sigaction sa {};
     sa.sa_handler = detail::on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;  // the second Ctrl-C is not caught
+    // the second Ctrl-C is not caught; interrupted system calls (a write to a pipe) resume
+    sa.sa_flags = SA_RESETHAND | SA_RESTART;
     ::sigaction(SIGINT, &sa, &old_int_);
     ::sigaction(SIGTERM, &sa, &old_term_);
   }
