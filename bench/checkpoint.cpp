@@ -8,8 +8,8 @@
 //   bytes        the checkpoint file
 //   MB_per_s     bytes over the time (10^6 bytes/s)
 // Write/... is save_checkpoint (serialise, write to <path>.tmp, fsync, rename, fsync the folder);
-// Serialise/... the sections in memory alone (the state's save()); Read/... is load_checkpoint into a
-// solver built for the scene (read, verify every CRC, copy into the state). The file goes to
+// Read/... is load_checkpoint into a solver built for the scene (read, verify every CRC, copy into
+// the state: the solver is read into a copy of itself, then moved in). The file goes to
 // $TMPDIR (default /tmp): the fsync is that file system's.
 //
 //   bench_checkpoint [--benchmark_min_time=0.3] ; BURDEN_BENCH_PARTICLES=5000 for a smaller bed
@@ -124,21 +124,6 @@ void Write(benchmark::State& st) {
   st.counters["MB_per_s"] = benchmark::Counter(1e-6 * static_cast<double>(bytes), benchmark::Counter::kIsIterationInvariantRate);
 }
 template <class Model>
-void Serialise(benchmark::State& st) {
-  const auto& s = warmed<Model>();
-  std::size_t bytes = 0;
-  for (auto _ : st) {
-    io::CheckpointWriter w(s.checkpoint_composition());
-    s.save(w);
-    benchmark::DoNotOptimize(&w);
-    st.PauseTiming();
-    bytes = w.bytes().size();
-    st.ResumeTiming();
-  }
-  st.counters["bytes"] = static_cast<double>(bytes);
-  st.counters["MB_per_s"] = benchmark::Counter(1e-6 * static_cast<double>(bytes), benchmark::Counter::kIsIterationInvariantRate);
-}
-template <class Model>
 void Read(benchmark::State& st) {
   const auto& s = warmed<Model>();
   const std::string p = path("burden_bench_read.ckpt");
@@ -150,10 +135,8 @@ void Read(benchmark::State& st) {
   st.counters["MB_per_s"] = benchmark::Counter(1e-6 * static_cast<double>(bytes), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-BENCHMARK_TEMPLATE(Serialise, Thesis)->Name("Checkpoint/Serialise/DemOnly")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Write, Thesis)->Name("Checkpoint/Write/DemOnly")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Read, Thesis)->Name("Checkpoint/Read/DemOnly")->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(Serialise, HotSlot)->Name("Checkpoint/Serialise/GasHeat")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Write, HotSlot)->Name("Checkpoint/Write/GasHeat")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(Read, HotSlot)->Name("Checkpoint/Read/GasHeat")->Unit(benchmark::kMillisecond);
 
