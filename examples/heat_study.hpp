@@ -4,7 +4,9 @@
 // (scenes::SlotStudy): the model, the command-line options and presets, one case (a copy of the
 // settled bed discharging at one rate with the hot gas on), its time series, snapshots, porosity
 // map, energy balance and the heat exchange rates by mechanism, and the figures. SI units (m, s,
-// kg, K, W, J); temperatures are printed and plotted in degrees Celsius as well.
+// kg, K, W, J); temperatures are printed and plotted in degrees Celsius as well. Checkpoints
+// (class Checkpoints below): every --checkpoint-every or --checkpoint-wall and on SIGINT or SIGTERM;
+// --restart goes on from one, with the same outputs as an uninterrupted run (run times aside).
 #pragma once
 #include <CLI/CLI.hpp>
 

@@ -4,6 +4,8 @@
 // tips at a set rate and charge the discharged spheres again on top. Writes VTK (ParaView), CSV
 // and PNG: particles by initial height band, the solid velocity field, the flow zones, the gas
 // velocity and porosity. SI units throughout. `rs_slot --help` lists every parameter.
+// Checkpoints (io/checkpoint.hpp): --checkpoint-every, --checkpoint-wall; SIGINT or SIGTERM writes
+// one and stops; --restart goes on from one and writes the same outputs as an uninterrupted run.
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/bed.hpp>
