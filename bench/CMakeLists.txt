@@ -19,3 +19,14 @@ burden_bench(bench_gas gas.cpp)
 burden_bench(bench_heat heat.cpp)
 burden_bench(bench_gas_share gas_share.cpp)
 burden_bench(bench_slot_heat slot_heat.cpp)
+
+# Error against run time (issue 6): a plain main, no Google Benchmark. --quick is the CI cut
+# (labels "bench;slow": the release test preset runs it, asan skips it); the full mode is run by
+# hand and its outputs committed (docs/accuracy.md, include/burden/analysis/accuracy_table.hpp).
+add_executable(bench_accuracy accuracy.cpp)
+target_link_libraries(bench_accuracy PRIVATE burden::burden burden_project_options)
+if(BURDEN_BUILD_TESTS)
+  add_test(NAME "bench: accuracy quick"
+           COMMAND bench_accuracy --quick --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
+  set_tests_properties("bench: accuracy quick" PROPERTIES LABELS "bench;slow" TIMEOUT 180)
+endif()
