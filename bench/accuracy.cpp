@@ -7,7 +7,7 @@
 // quantity), the 1 % and 5 % thresholds, and optionally the generated lookup table
 // include/burden/analysis/accuracy_table.hpp that analysis::error_estimate() reads.
 //
-//   bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot]
+//   bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot] [--reuse DIR]
 //
 // Cases: Hertz impact (contact time and restitution against Hertz theory and e), the settled
 // slot bed (solid fraction, coordination number against a fine-dt run of the same seed), Ergun
@@ -83,6 +83,7 @@ struct Options {
   bool quick = false;
   std::string out = "accuracy_out";
   std::string table;  ///< path of the generated header, empty: none
+  std::string reuse;  ///< folder of an earlier run: the cases not run now are read from its CSVs
   std::vector<std::string> cases{"hertz", "bed", "ergun", "heat", "slot"};
 };
 
@@ -106,11 +107,13 @@ Options parse(int argc, char** argv) {
     else if (a == "--out") o.out = value(k);
     else if (a == "--table") o.table = value(k);
     else if (a == "--cases") o.cases = split(value(k));
+    else if (a == "--reuse") o.reuse = value(k);
     else if (a == "--help" || a == "-h") {
-      std::cout << "bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot]\n"
+      std::cout << "bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot] [--reuse DIR]\n"
                    "  error against run time of the validation cases over sweeps of dt, coupling and thermal\n"
                    "  interval and gas cell size; --quick: the CI cut (< 60 s); --table: write the generated\n"
-                   "  lookup header (include/burden/analysis/accuracy_table.hpp)\n";
+                   "  lookup header (include/burden/analysis/accuracy_table.hpp); --reuse: the cases not run\n"
+                   "  are read from an earlier run's CSVs in DIR (tables and plots then cover all)\n";
       std::exit(0);
     } else
       throw std::invalid_argument("bench_accuracy: unknown argument '" + a + "' (see --help)");
@@ -682,6 +685,7 @@ struct SlotResult {
   std::vector<double> T_mean;      ///< mass-weighted mean bed temperature at the samples, K
   std::vector<Vec3> velocity;      ///< solid velocity per SlabField cell, over the discharge
   std::vector<double> cell_mass;
+  std::vector<double> profile;     ///< mass-weighted mean v_y per column (the descent profile), m/s
   double discharged = 0;           ///< kg
   double wall_s = 0, cpu_s = 0, particle_steps = 0;
 };
@@ -690,7 +694,7 @@ struct SlotResult {
 /// together here rather than through SlotStudy, because the transplanted bed's resting overlaps
 /// (up to about 6 % of the radius under its own weight) need Settings::max_initial_overlap above
 /// its default, which SlotStudySettings does not pass on.
-SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupling, int thermal, double nudge = 0) {
+SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupling, int thermal) {
   Clock clock;
   const scenes::SlotStudySettings ss = slot_settings(sp, dt, coupling, thermal);
   const auto& g = ss.geometry;
@@ -714,8 +718,7 @@ SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupl
   scenes::ScrewDischarge screws(g, ss.discharge_rate, ss.along_screw);
   scenes::TopCharger<scenes::UniformMix> charger(g, ss.seed + 1);
   charger.feed_temperature = ss.feed_temperature;
-  for (std::size_t i = 0; i < bed.x.size(); ++i)
-    s.add_particle({bed.x[i] + Vec3{i == 0 ? nudge : 0.0, 0, 0}, bed.r[i], 0, bed.v[i], bed.w[i]});
+  for (std::size_t i = 0; i < bed.x.size(); ++i) s.add_particle({bed.x[i], bed.r[i], 0, bed.v[i], bed.w[i]});
   s.prepare();
   analysis::SlabField field(std::max(1, static_cast<int>(std::lround(g.width / 0.15))),
                             std::max(1, static_cast<int>(std::lround(g.height / 0.15))), {0, 0, 0},
@@ -736,16 +739,29 @@ SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupl
   }
   out.velocity = field.velocities();
   for (std::size_t c = 0; c < field.size(); ++c) out.cell_mass.push_back(field.mass(c));
+  for (int i = 0; i < field.nx(); ++i) {
+    double m = 0, mv = 0;
+    for (int j = 0; j < field.ny(); ++j) {
+      const std::size_t c = field.index(i, j);
+      if (field.mass(c) > 0 && std::isfinite(out.velocity[c].y)) {
+        m += field.mass(c);
+        mv += field.mass(c) * out.velocity[c].y;
+      }
+    }
+    out.profile.push_back(m > 0 ? mv / m : 0.0);
+  }
   out.discharged = screws.discharged_mass();
   out.wall_s = clock.wall();
   out.cpu_s = clock.cpu_s();
   return out;
 }
 
-/// The three quantities' deviation of `a` from the reference `ref`: the velocity fields' L2
-/// difference over the cells both filled, over the reference's L2 norm; the mean bed temperature
-/// curves' largest difference over the reference's rise; the discharged mass's relative difference.
-std::array<double, 3> slot_errors(const SlotResult& a, const SlotResult& ref) {
+/// The quantities' deviation of `a` from the reference `ref`: the velocity fields' L2 difference
+/// (mass-weighted, over the cells both filled) over the reference's L2 norm; the mean bed
+/// temperature curves' largest difference over the reference's rise; the discharged mass's
+/// relative difference; the descent profiles' (v_y per column, averaged over the height) L2
+/// difference over the reference's norm, less noisy than the cell field.
+std::array<double, 4> slot_errors(const SlotResult& a, const SlotResult& ref) {
   double num = 0, den = 0;
   for (std::size_t c = 0; c < ref.velocity.size(); ++c) {
     const Vec3 u = a.velocity[c], v = ref.velocity[c];
@@ -758,8 +774,13 @@ std::array<double, 3> slot_errors(const SlotResult& a, const SlotResult& ref) {
   const std::size_t n = std::min(a.T_mean.size(), ref.T_mean.size());
   for (std::size_t k = 0; k < n; ++k) dT = std::max(dT, std::abs(a.T_mean[k] - ref.T_mean[k]));
   const double rise = std::abs(ref.T_mean[n - 1] - ref.T_mean[0]);
+  double pn = 0, pd = 0;
+  for (std::size_t i = 0; i < ref.profile.size(); ++i) {
+    pn += (a.profile[i] - ref.profile[i]) * (a.profile[i] - ref.profile[i]);
+    pd += ref.profile[i] * ref.profile[i];
+  }
   return {std::sqrt(num / std::max(den, 1e-300)), dT / std::max(rise, 1e-300),
-          rel(a.discharged, std::max(ref.discharged, 1e-300))};
+          rel(a.discharged, std::max(ref.discharged, 1e-300)), std::sqrt(pn / std::max(pd, 1e-300))};
 }
 
 std::vector<Row> slot_case(const Options& o) {
@@ -776,11 +797,11 @@ std::vector<Row> slot_case(const Options& o) {
   std::cout << "  slot: pouring and settling " << sp.count << " spheres\n" << std::flush;
   const Settled bed = settle_slot(sp);
   std::vector<Row> rows;
-  const char* names[3] = {"velocity_field", "mean_temperature", "discharged_mass"};
+  const char* names[4] = {"velocity_field", "mean_temperature", "discharged_mass", "descent_profile"};
   auto report = [&](const SlotResult& res, const SlotResult& ref, const std::string& parameter, double value,
                     const std::string& setting, bool is_ref) {
     const auto e = slot_errors(res, ref);
-    for (int q = 0; q < 3; ++q) {
+    for (int q = 0; q < 4; ++q) {
       Row r;
       r.scene = "slot";
       r.quantity = names[q];
@@ -803,9 +824,9 @@ std::vector<Row> slot_case(const Options& o) {
     s << what << " " << v;
     return s.str();
   };
-  if (!o.quick) {  // the defaults twice, one sphere moved by 1 nm: what chaos alone makes of a tiny change
-    const SlotResult a = run_slot(sp, bed, base_dt, base_c, base_th), b = run_slot(sp, bed, base_dt, base_c, base_th, 1e-9);
-    report(b, a, "floor", 0.0, "defaults, one sphere moved 1 nm", false);
+  if (!o.quick) {  // the defaults twice, dt changed by 1 ppm: what chaos alone makes of a change that should not matter
+    const SlotResult a = run_slot(sp, bed, base_dt, base_c, base_th), b = run_slot(sp, bed, base_dt * (1 + 1e-6), base_c, base_th);
+    report(b, a, "floor", 0.0, "defaults, dt x (1 + 1e-6)", false);
   }
   // each sweep against its own finest point, the other two settings at the thesis's defaults
   {
@@ -824,7 +845,7 @@ std::vector<Row> slot_case(const Options& o) {
       report(run_slot(sp, bed, base_dt, c[k], base_th), ref, "coupling_interval", c[k], words("coupling", c[k]), false);
   }
   {
-    const std::vector<int> t = o.quick ? std::vector<int>{5, 50} : std::vector<int>{1, 5, 10, 25, 50, 100};
+    const std::vector<int> t = o.quick ? std::vector<int>{5, 50} : std::vector<int>{1, 10, 25, 50, 100};
     const SlotResult ref = run_slot(sp, bed, base_dt, base_c, t[0]);
     report(ref, ref, "thermal_interval", t[0], words("thermal", t[0]), true);
     for (std::size_t k = 1; k < t.size(); ++k)
@@ -834,6 +855,42 @@ std::vector<Row> slot_case(const Options& o) {
 }
 
 // ---------------------------------------------------------------- outputs
+
+/// Rows back from a CSV that write_csv wrote (fields without commas or quotes, as ours are).
+std::vector<Row> read_csv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("bench_accuracy: --reuse: cannot read '" + path + "'");
+  std::vector<Row> rows;
+  std::string line;
+  std::getline(f, line);  // header
+  while (std::getline(f, line)) {
+    std::vector<std::string> c;
+    std::string cell;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      else if (ch == ',' && !quoted) { c.push_back(cell); cell.clear(); }
+      else cell += ch;
+    }
+    c.push_back(cell);
+    if (c.size() != 13) throw std::invalid_argument("bench_accuracy: --reuse: bad row in '" + path + "': " + line);
+    Row r;
+    r.scene = c[0];
+    r.quantity = c[1];
+    r.parameter = c[2];
+    r.value = std::stod(c[3]);
+    r.setting = c[4];
+    r.measured = std::stod(c[5]);
+    r.reference = std::stod(c[6]);
+    r.error = std::stod(c[7]);
+    r.wall_s = std::stod(c[8]);
+    r.cpu_s = std::stod(c[9]);
+    r.particle_steps = std::stod(c[10]);
+    r.is_reference = c[12] == "1";
+    rows.push_back(r);
+  }
+  return rows;
+}
 
 void write_csv(const std::string& path, const std::vector<Row>& rows) {
   io::CsvWriter w(path, {"scene", "quantity", "parameter", "value", "setting", "measured", "reference", "rel_error",
@@ -965,7 +1022,15 @@ int main(int argc, char** argv) {
     const Clock total;
     std::vector<Row> all;
     auto run = [&](const std::string& name, auto&& fn) {
-      if (std::find(o.cases.begin(), o.cases.end(), name) == o.cases.end()) return;
+      if (std::find(o.cases.begin(), o.cases.end(), name) == o.cases.end()) {
+        const std::string old = o.reuse + "/" + name + ".csv";
+        if (o.reuse.empty() || !std::filesystem::exists(old)) return;
+        std::vector<Row> rows = read_csv(old);
+        std::cout << "bench_accuracy: case " << name << ": " << rows.size() << " points read from " << old << "\n";
+        write_csv(o.out + "/" + name + ".csv", rows);
+        all.insert(all.end(), rows.begin(), rows.end());
+        return;
+      }
       std::cout << "bench_accuracy: case " << name << (o.quick ? " (quick)" : "") << "\n" << std::flush;
       const Clock c;
       std::vector<Row> rows = fn(o);

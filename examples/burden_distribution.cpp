@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
       << "/ (bed_temperature.png, temperature_regions.png, porosity_<rate>.png, her_shares_<rate>.png, "
          "temperature_end.png, burden_end.png, settled_*.png, curves.csv, summary.csv, summary.txt; per case: "
          "particles.pvd, gas.pvd, walls.vtp, temperature_*.png, history.csv, porosity.csv)\n";
+    s << (central ? accuracy_block(base_c->solver(), o, wall_s) : accuracy_block(base_u->solver(), o, wall_s));
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
     return 0;

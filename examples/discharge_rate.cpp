@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
       << "/ (bed_temperature.png, curves.csv, porosity.png, temperature_end.png, her_shares.png, settled.png, "
          "summary.csv, summary.txt; per rate: particles.pvd, gas.pvd, walls.vtp, temperature_*.png, history.csv, "
          "porosity.csv)\n";
+    s << accuracy_block(base.solver(), o, wall_s);
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
     return 0;

@@ -8,6 +8,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <burden/analysis/accuracy.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
@@ -875,6 +876,16 @@ double pour_and_settle(StudyT& study, const Options& o, const std::string& progr
 template <class S>
 void write_burden_snapshot(const std::string& path, const S& solver, const scenes::SlotGeometry& g, const std::string& title) {
   io::write_png(path, render_burden(solver, g, title));
+}
+
+/// The summary's accuracy block: the settings, the run time, and the error the accuracy study
+/// (analysis/accuracy.hpp, docs/accuracy.md) gives these settings for the slot scene's mean bed
+/// temperature, solid velocity field and discharged mass.
+template <class S>
+std::string accuracy_block(const S& solver, const Options& o, double wall_s) {
+  return analysis::accuracy_summary("slot", {"mean_temperature", "velocity_field", "discharged_mass"},
+                                    solver.time_step_report().fraction_rayleigh(), o.coupling_interval,
+                                    o.heat_interval, wall_s);
 }
 
 }  // namespace heat_study

@@ -6,6 +6,7 @@
 // velocity and porosity. SI units throughout. `rs_slot --help` lists every parameter.
 #include <CLI/CLI.hpp>
 
+#include <burden/analysis/accuracy.hpp>
 #include <burden/analysis/bed.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
@@ -339,6 +340,10 @@ int run(const Options& o) {
   }
   std::cout << "  output: " << o.out
             << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, summary.csv)\n";
+  // the accuracy study's estimate for these settings (analysis/accuracy.hpp, docs/accuracy.md)
+  std::cout << analysis::accuracy_summary("slot", {"velocity_field", "discharged_mass"},
+                                          solver.time_step_report().fraction_rayleigh(),
+                                          gas_on ? o.coupling_interval : 0, 0, wall_s);
   return 0;
 }
 

@@ -182,7 +182,8 @@ inline ErrorEstimate error_estimate(std::string_view scene, std::string_view qua
 
 /// The examples' end-of-run block: the settings a run used (dt as a fraction of the Rayleigh
 /// time, the coupling and thermal intervals; <= 0: none), its wall time in s, and the estimate
-/// those settings carry for each of `quantities` of `scene`, one line each.
+/// those settings carry for each of `quantities` of `scene`, one line each ("not in the study"
+/// for a quantity the table lacks).
 inline std::string accuracy_summary(std::string_view scene, const std::vector<std::string>& quantities,
                                     double dt_fraction, int coupling_interval, int thermal_interval, double wall_s) {
   std::ostringstream s;
@@ -191,8 +192,13 @@ inline std::string accuracy_summary(std::string_view scene, const std::vector<st
   if (coupling_interval > 0) s << ", gas every " << coupling_interval << " steps";
   if (thermal_interval > 0) s << ", heat every " << thermal_interval << " steps";
   s << "; run time " << wall_s << " s\n";
-  for (const std::string& q : quantities)
-    s << "    " << q << ": " << error_estimate(scene, q, dt_fraction, coupling_interval, thermal_interval).str() << "\n";
+  for (const std::string& q : quantities) {
+    s << "    " << q << ": ";
+    if (detail::known(scene, q))
+      s << error_estimate(scene, q, dt_fraction, coupling_interval, thermal_interval).str() << "\n";
+    else
+      s << "not in the study\n";  // an example must finish its summary whatever the table holds
+  }
   return s.str();
 }
 
