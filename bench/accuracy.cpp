@@ -162,18 +162,21 @@ std::vector<Row> hertz_case(const Options& o) {
         s.add_particle({{0, R + 1e-5, 0}, R, 0, {0, -v, 0}});
         run_impact(s, FloorOverlap{});
       }
-      // repeated until 20 ms have passed: one impact of 10 steps is too short to time
-      Clock clock;
+      // the impact alone timed (not the solver's construction), repeated until 20 ms have
+      // passed, the fastest repetition kept: one impact of 10 steps is too short to time once
+      // on a loaded machine
+      const Clock total;
       ImpactMeasure r;
-      double steps = 0;
-      int reps = 0;
+      double steps = 0, wall = HUGE_VAL, cpu = HUGE_VAL;
       do {
         Solver<Elastic> s(mt, floor_wall(), st);
         s.add_particle({{0, R + 1e-5, 0}, R, 0, {0, -v, 0}});
+        const Clock clock;
         r = run_impact(s, FloorOverlap{});
-        steps += double(s.step_count());
-        ++reps;
-      } while (clock.wall() < 0.02);
+        wall = std::min(wall, clock.wall());
+        cpu = std::min(cpu, clock.cpu_s());
+        steps = double(s.step_count());
+      } while (total.wall() < 0.02);
       Row row;
       row.scene = "hertz";
       row.parameter = "dt_fraction";
@@ -181,9 +184,9 @@ std::vector<Row> hertz_case(const Options& o) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "dt = t_c/%g", N);
       row.setting = buf;
-      row.wall_s = clock.wall() / reps;
-      row.cpu_s = clock.cpu_s() / reps;
-      row.particle_steps = steps / reps;
+      row.wall_s = wall;
+      row.cpu_s = cpu;
+      row.particle_steps = steps;
       if (e == 1.0) {
         row.quantity = "contact_time";
         row.measured = r.duration;
@@ -901,15 +904,16 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
 }
 
 /// The largest swept value whose error stays at or below `limit` with every finer value also
-/// below it, interpolated log-log to the crossing; NaN where even the first non-reference point
-/// is above; +inf where no point exceeds it (the sweep's end is the threshold's lower bound).
+/// below it, interpolated log-log to the crossing; NaN where the first point past the reference
+/// (or the first point, in a sweep against an analytic answer) is above already; +inf where no
+/// point exceeds it (the sweep's end is then the threshold's lower bound).
 double threshold(std::vector<Row> pts, double limit) {
   std::sort(pts.begin(), pts.end(), [](const Row& a, const Row& b) { return a.value < b.value; });
-  for (std::size_t k = 0; k < pts.size(); ++k) {
+  const std::size_t first = !pts.empty() && pts.front().is_reference ? 1 : 0;
+  for (std::size_t k = first; k < pts.size(); ++k) {
     if (pts[k].error <= limit) continue;
-    if (k == 0) return std::nan("");
+    if (k == first) return std::nan("");
     const Row &a = pts[k - 1], &b = pts[k];
-    if (a.error <= 0) return a.value + (b.value - a.value) * limit / b.error;
     const double f = std::log(limit / a.error) / std::log(b.error / a.error);
     return std::exp(std::log(a.value) + f * std::log(b.value / a.value));
   }
@@ -937,8 +941,7 @@ void write_plot(const std::string& path, const std::string& scene, const std::ve
       .x_label("wall time per run (s)")
       .y_label("relative error")
       .x_scale(io::Scale::log)
-      .y_scale(io::Scale::log)
-      .legend(io::Corner::top_right);
+      .y_scale(io::Scale::log);
   for (const auto& [key, pts] : sweeps(rows)) {
     if (std::get<0>(key) != scene) continue;
     io::Series s;
@@ -953,32 +956,65 @@ void write_plot(const std::string& path, const std::string& scene, const std::ve
       }
     if (!s.x.empty()) plot.add(s);
   }
+  // the legend in the corner with the fewest points (axes widened to whole decades, as plot.hpp does)
+  double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+  for (const auto& sr : plot.series())
+    for (std::size_t i = 0; i < sr.x.size(); ++i) {
+      x0 = std::min(x0, std::log10(sr.x[i]));
+      x1 = std::max(x1, std::log10(sr.x[i]));
+      y0 = std::min(y0, std::log10(sr.y[i]));
+      y1 = std::max(y1, std::log10(sr.y[i]));
+    }
+  x0 = std::floor(x0 + 1e-9), x1 = std::max(std::ceil(x1 - 1e-9), x0 + 1);
+  y0 = std::floor(y0 + 1e-9), y1 = std::max(std::ceil(y1 - 1e-9), y0 + 1);
+  const io::Corner corners[4] = {io::Corner::top_right, io::Corner::bottom_left, io::Corner::bottom_right, io::Corner::top_left};
+  int best = 0, fewest = 1 << 30;
+  for (int c = 0; c < 4; ++c) {
+    const bool right = c == 0 || c == 2, top = c == 0 || c == 3;
+    int n = 0;
+    for (const auto& sr : plot.series())
+      for (std::size_t i = 0; i < sr.x.size(); ++i) {
+        const double u = (std::log10(sr.x[i]) - x0) / (x1 - x0), w = (std::log10(sr.y[i]) - y0) / (y1 - y0);
+        if ((right ? u > 0.45 : u < 0.55) && (top ? w > 0.55 : w < 0.45)) ++n;
+      }
+    if (n < fewest) { fewest = n; best = c; }
+  }
+  plot.legend(corners[best]);
   plot.write(path);
 }
 
-void write_markdown(const std::string& path, const std::vector<Row>& rows, const Options& o, double total_s) {
+void write_markdown(const std::string& path, const std::vector<Row>& rows, const Options& o, double total_s,
+                    const std::string& reused) {
   std::ofstream f(path);
   f << "# burden accuracy study (" << (o.quick ? "quick" : "full") << " mode)\n\n"
-    << "Generated by `bench_accuracy" << (o.quick ? " --quick" : "") << "`; total " << fmt(total_s, 3)
-    << " s wall. Errors are relative (0.01 = 1 %); times are one thread, noisy on a shared machine.\n\n"
+    << "Generated by `bench_accuracy" << (o.quick ? " --quick" : "") << "`; " << fmt(total_s, 3) << " s wall"
+    << (reused.empty() ? "" : " for the cases run (read back from " + o.reuse + ":" + reused + ")")
+    << ". Errors are relative (0.01 = 1 %); times are one thread, noisy on a shared machine.\n\n"
     << "## Thresholds\n\nThe largest setting (dt as a fraction of the Rayleigh time, intervals in DEM steps, cell size in "
-       "d) at which the error stays within 1 % and 5 % (interpolated log-log; `beyond`: within it over the "
-       "whole sweep, `-`: above it already at the finest non-reference point).\n\n"
-    << "| scene | quantity | setting | swept | 1 % | 5 % |\n|---|---|---|---|---|---|\n";
+       "d) at which the error stays within 1 % and 5 % (interpolated log-log between the points around the "
+       "crossing; `> x`: within it over the whole sweep up to x; `< x`: above it already at x, the first point past "
+       "the reference).\n\n"
+    << "| scene | quantity | setting | swept | 1 % | 5 % | largest error |\n|---|---|---|---|---|---|---|\n";
   for (const auto& [key, pts] : sweeps(rows)) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    double lo = HUGE_VAL, hi = -HUGE_VAL, first = HUGE_VAL, worst = 0;
     for (const Row& r : pts) {
       lo = std::min(lo, r.value);
       hi = std::max(hi, r.value);
+      if (!r.is_reference) first = std::min(first, r.value);
+      worst = std::max(worst, r.error);
     }
+    auto th = [&](double limit) {
+      const double t = threshold(pts, limit);
+      return std::isinf(t) ? "> " + fmt(hi) : std::isnan(t) ? "< " + fmt(first) : fmt(t);
+    };
     f << "| " << std::get<0>(key) << " | " << std::get<1>(key) << " | " << std::get<2>(key) << " | " << fmt(lo) << " .. "
-      << fmt(hi) << " | " << fmt(threshold(pts, 0.01)) << " | " << fmt(threshold(pts, 0.05)) << " |\n";
+      << fmt(hi) << " | " << th(0.01) << " | " << th(0.05) << " | " << fmt(worst) << " |\n";
   }
   f << "\n## All points\n\n| scene | quantity | setting | value | measured | reference | error | wall s | CPU ns/particle-step |\n"
     << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows)
     f << "| " << r.scene << " | " << r.quantity << " | " << r.setting << (r.is_reference ? " (reference)" : "")
-      << (r.parameter == "floor" ? " (seed-to-seed floor)" : "") << " | " << fmt(r.value, 4) << " | "
+      << (r.parameter == "floor" ? " (floor)" : "") << " | " << fmt(r.value, 4) << " | "
       << fmt(r.measured, 5) << " | " << fmt(r.reference, 5) << " | " << fmt(r.error, 3) << " | " << fmt(r.wall_s, 3)
       << " | " << fmt(r.ns_per_particle_step(), 4) << " |\n";
 }
@@ -998,7 +1034,8 @@ void write_table(const std::string& path, const std::vector<Row>& rows, const Op
     << "// defaults: dt 7.5e-5 s, gas every 50 steps, heat every 50), and its relative deviation from the\n"
     << "// analytic answer or the sweep's finest run (error 0: that reference). parameter: dt_fraction (dt\n"
     << "// over the Rayleigh time), coupling_interval and thermal_interval (DEM steps), cell_size (gas cell\n"
-    << "// over d), or floor (the same settings, another random pour). Read through analysis/accuracy.hpp.\n"
+    << "// over d), or floor (a change that should not matter: another pour, dt x (1 + 1e-6)).\n"
+    << "// Read through analysis/accuracy.hpp.\n"
     << "#pragma once\n\nnamespace burden::analysis {\n\n"
     << "struct AccuracyPoint {\n  const char* scene;\n  const char* quantity;\n  const char* parameter;\n"
     << "  double value;  ///< dt / t_R, DEM steps, or cell size / d\n  double error;  ///< relative\n};\n\n"
@@ -1021,11 +1058,13 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(o.out);
     const Clock total;
     std::vector<Row> all;
+    std::string reused;
     auto run = [&](const std::string& name, auto&& fn) {
       if (std::find(o.cases.begin(), o.cases.end(), name) == o.cases.end()) {
         const std::string old = o.reuse + "/" + name + ".csv";
         if (o.reuse.empty() || !std::filesystem::exists(old)) return;
         std::vector<Row> rows = read_csv(old);
+        reused += " " + name;
         std::cout << "bench_accuracy: case " << name << ": " << rows.size() << " points read from " << old << "\n";
         write_csv(o.out + "/" + name + ".csv", rows);
         all.insert(all.end(), rows.begin(), rows.end());
@@ -1052,7 +1091,7 @@ int main(int argc, char** argv) {
     for (const Row& r : all)
       if (std::find(scenes.begin(), scenes.end(), r.scene) == scenes.end()) scenes.push_back(r.scene);
     for (const auto& s : scenes) write_plot(o.out + "/work_precision_" + s + ".png", s, all);
-    write_markdown(o.out + "/accuracy.md", all, o, total.wall());
+    write_markdown(o.out + "/accuracy.md", all, o, total.wall(), reused);
     if (!o.table.empty()) write_table(o.table, all, o);
     for (const Row& r : all)
       if (!std::isfinite(r.error)) throw std::runtime_error("bench_accuracy: non-finite error in " + r.scene + " " + r.quantity);

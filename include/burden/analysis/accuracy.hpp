@@ -108,8 +108,9 @@ inline KnobError error_along(std::string_view scene, std::string_view quantity, 
   return out;
 }
 
-/// The seed-to-seed scatter of a quantity (the same settings, another random pour), where the
-/// study measured one: deviations below it are not resolved. NaN where not measured.
+/// The floor of a quantity, where the study measured one: what a change that should not matter
+/// makes of it (the bed: another random pour; the slot: dt x (1 + 1e-6)) in a chaotic scene.
+/// Deviations at or below it are not resolved. NaN where not measured.
 inline double error_floor(std::string_view scene, std::string_view quantity) {
   for (const AccuracyPoint& p : accuracy_points)
     if (scene == p.scene && quantity == p.quantity && std::string_view(p.parameter) == "floor") return p.error;
@@ -121,11 +122,11 @@ struct ErrorEstimate {
   std::string scene, quantity;
   double error = 0;                ///< relative: the sum of the knobs' shares
   KnobError dt, coupling, thermal;  ///< each knob's share
-  double floor = std::numeric_limits<double>::quiet_NaN();  ///< seed-to-seed scatter, where measured
+  double floor = std::numeric_limits<double>::quiet_NaN();  ///< what a change that should not matter moves, where measured
   bool in_range = true;            ///< every given setting within the measured sweeps
   std::string note;                ///< which settings lay outside, in words
 
-  /// "3.1 % (dt 0.2 %, coupling 2.4 %, thermal 0.5 %; seed-to-seed 1.2 %)".
+  /// "3.1 % (dt 0.2 %, coupling 2.4 %, thermal 0.5 %; floor 1.2 %)".
   std::string str() const {
     std::ostringstream s;
     s.precision(2);
@@ -142,7 +143,7 @@ struct ErrorEstimate {
       s << (first ? "" : ", ") << name << " " << pc(k->error);
       first = false;
     }
-    if (std::isfinite(floor)) s << (first ? "" : "; ") << "seed-to-seed " << pc(floor);
+    if (std::isfinite(floor)) s << (first ? "" : "; ") << "floor " << pc(floor);
     s << ")";
     if (!in_range) s << " [" << note << "]";
     return s.str();
