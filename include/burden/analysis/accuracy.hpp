@@ -188,6 +188,7 @@ inline ErrorEstimate error_estimate(std::string_view scene, std::string_view qua
 inline std::string accuracy_summary(std::string_view scene, const std::vector<std::string>& quantities,
                                     double dt_fraction, int coupling_interval, int thermal_interval, double wall_s) {
   std::ostringstream s;
+  s.precision(3);
   s << "  accuracy (docs/accuracy.md, " << accuracy_study_mode << " study of scene '" << scene << "'): dt "
     << 100 * dt_fraction << " % of the Rayleigh time";
   if (coupling_interval > 0) s << ", gas every " << coupling_interval << " steps";
@@ -200,6 +201,7 @@ inline std::string accuracy_summary(std::string_view scene, const std::vector<st
     else
       s << "not in the study\n";  // an example must finish its summary whatever the table holds
   }
+  s << "    (each the sum of the settings' one-at-a-time errors against a fine run: an upper bound)\n";
   return s.str();
 }
 
