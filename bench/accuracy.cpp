@@ -122,6 +122,8 @@ Options parse(int argc, char** argv) {
     if (c != "hertz" && c != "bed" && c != "ergun" && c != "heat" && c != "slot")
       throw std::invalid_argument("bench_accuracy: unknown case '" + c + "'; allowed: hertz, bed, ergun, heat, slot");
   if (o.cases.empty()) throw std::invalid_argument("bench_accuracy: --cases is empty");
+  if (!o.reuse.empty() && !std::filesystem::is_directory(o.reuse))
+    throw std::invalid_argument("bench_accuracy: --reuse '" + o.reuse + "' is not a folder");
   return o;
 }
 
@@ -1100,7 +1102,9 @@ int main(int argc, char** argv) {
               << "\n";
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "bench_accuracy: error: " << e.what() << "\n";
+    std::string what = e.what();
+    if (what.rfind("bench_accuracy: ", 0) == 0) what.erase(0, 16);  // our own messages carry the name
+    std::cerr << "bench_accuracy: error: " << what << "\n";
     return 1;
   }
 }
