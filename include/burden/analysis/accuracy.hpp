@@ -5,7 +5,7 @@
 // the relative deviation from an analytic answer or from a fine-setting reference run; its
 // numbers live in the generated accuracy_table.hpp. error_estimate() interpolates them log-log
 // and adds the settings' shares (one-at-a-time errors: their sum bounds the combined error
-// when they do not cancel), and says when a setting lies outside what was measured.
+// where the settings' effects add), and says when a setting lies outside what was measured.
 // Units: dt as a fraction of the Rayleigh time (TimeStepReport::fraction_rayleigh()), intervals
 // in DEM steps, cell size in sphere diameters; errors are relative (0.01 = 1 %).
 #pragma once
