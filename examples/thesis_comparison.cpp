@@ -58,6 +58,13 @@ std::string pct(double share) {
   return b;
 }
 
+/// A CSV of a run that may still be running (or was stopped): rows cut short are left out.
+io::CsvTable read_run_csv(const std::string& path) {
+  io::CsvTable t = io::read_csv(path);
+  std::erase_if(t.rows, [&](const std::vector<std::string>& r) { return r.size() != t.header.size(); });
+  return t;
+}
+
 /// The cells of one averaging window of a SlabField CSV.
 struct Window {
   double end = 0;
@@ -75,7 +82,7 @@ struct FieldSeries {
 };
 
 FieldSeries read_fields(const std::string& path) {
-  const io::CsvTable t = io::read_csv(path);
+  const io::CsvTable t = read_run_csv(path);
   FieldSeries f;
   const bool windowed = t.find("window_end_s") >= 0;
   const auto I = t.numbers("i"), J = t.numbers("j"), X = t.numbers("x_m"), Y = t.numbers("y_m");
@@ -90,6 +97,7 @@ FieldSeries read_fields(const std::string& path) {
   const auto vx = t.numbers("vx_m_s"), vy = t.numbers("vy_m_s"), phi = t.numbers("solid_fraction"),
              m = t.numbers("mass_kg"), T = t.numbers("temperature_K");
   const auto ends = windowed ? t.numbers("window_end_s") : std::vector<double>(t.rows.size(), 0.0);
+  std::map<std::size_t, std::size_t> counts;  // rows per window
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     if (f.windows.empty() || ends[r] != f.windows.back().end) {
       Window w;
@@ -106,7 +114,11 @@ FieldSeries read_fields(const std::string& path) {
     w.phi[c] = phi[r];
     w.mass[c] = std::isfinite(m[r]) ? m[r] : 0.0;
     w.temperature[c] = T[r];
+    ++counts[f.windows.size() - 1];
   }
+  // a run stopped while writing a window leaves it short of cells: not a window
+  if (!f.windows.empty() && counts[f.windows.size() - 1] < f.size()) f.windows.pop_back();
+  if (f.windows.empty()) throw std::runtime_error("thesis_comparison: '" + path + "' has no whole window");
   return f;
 }
 
@@ -519,7 +531,7 @@ std::vector<HeatCase> read_heat_cases(const std::vector<std::string>& dirs) {
       HeatCase h;
       h.name = c.filename().string();
       h.burden = h.name.rfind("central", 0) == 0 ? "central" : "uniform";
-      const io::CsvTable t = io::read_csv((c / "history.csv").string());
+      const io::CsvTable t = read_run_csv((c / "history.csv").string());
       const auto ts = t.numbers("time_since_gas_s"), T = t.numbers("mean_T_K"), ce = t.numbers("centre_T_K"),
                  ou = t.numbers("outer_T_K"), set = t.numbers("set_mass_kg"), cv = t.numbers("her_convection_W"),
                  cd = t.numbers("her_conduction_W"), rd = t.numbers("her_radiation_W");
@@ -761,7 +773,7 @@ int main(int argc, char** argv) {
         r.dir = s.substr(0, eq);
         r.label = eq == std::string::npos ? r.dir : s.substr(eq + 1);
         r.f = read_fields((fs::path(r.dir) / "fields.csv").string());
-        r.history = io::read_csv((fs::path(r.dir) / "history.csv").string());
+        r.history = read_run_csv((fs::path(r.dir) / "history.csv").string());
         runs.push_back(std::move(r));
       }
       chapter4(runs, last_windows, screw_fraction, out, md);
