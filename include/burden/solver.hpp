@@ -217,7 +217,7 @@ class Solver {
     if (!prepared_) prepare();
     const double h = 0.5 * settings_.dt, dt = settings_.dt;
     const Vec3 g = settings_.gravity;
-    const long n = static_cast<long>(p_.size());
+    const long n = static_cast<long>(owned_count());  // ghosts (parallel/) are never integrated
     const bool par = threaded();
     // half kick + drift, and the largest displacement since the last list build
     const auto& x0 = lists_.build_positions();
@@ -236,13 +236,16 @@ class Solver {
       if (same) disp2 = std::max(disp2, norm2(image(p_.x[i] - x0[i])));
     }
     // two particles each moving half a skin could just touch: rebuild before that
-    if (dirty_ || !same || disp2 > 0.25 * skin_ * skin_) rebuild();
+    bool again = dirty_ || !same || disp2 > 0.25 * skin_ * skin_;
+    if (exchange_) again = exchange_(again);  // parallel/: ranks agree, migrate, refresh ghosts
+    if (again) rebuild();
     compute_forces();
-    long bad = n;
+    const long n2 = static_cast<long>(owned_count());  // particles may have migrated (parallel/)
+    long bad = n2;
 #if BURDEN_OMP
 #pragma omp parallel for schedule(static) reduction(min : bad) if (par) num_threads(threads_used())
 #endif
-    for (long i = 0; i < n; ++i) {  // second half kick
+    for (long i = 0; i < n2; ++i) {  // second half kick
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
       p_.v[i] += h * (im * total_force(i) + g);
@@ -252,7 +255,7 @@ class Solver {
     (void)par;
     ++step_;
     time_ += settings_.dt;
-    if (bad != n) fail(static_cast<std::size_t>(bad));
+    if (bad != n2) fail(static_cast<std::size_t>(bad));
     // heat first: the gas's held heat is spent over its whole interval before the next exchange
     if constexpr (has_heat)
       if (step_ % static_cast<std::uint64_t>(settings_.heat.interval) == 0) thermal_update();
@@ -264,6 +267,23 @@ class Solver {
   /// Run n steps.
   void run(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  // ---- hooks for a domain-decomposed driver (parallel/domain.hpp); a serial run sets none ----
+
+  /// Slots [first, size()) hold ghosts, copies of particles other ranks own: never integrated,
+  /// their forces discarded, no ghost-ghost or ghost-wall pairs listed, no sorting while any.
+  void set_ghost_begin(std::size_t first) noexcept { ghost_begin_ = first; dirty_ = true; }
+  /// Slots [0, owned_count()) are this rank's own particles (all of them in a serial run).
+  std::size_t owned_count() const noexcept { return std::min(ghost_begin_, p_.size()); }
+  /// Called each step after the drift with whether this rank's lists need a rebuild; returns
+  /// whether to rebuild (the driver makes the ranks agree and exchanges particles in between).
+  void set_exchange(std::function<bool(bool)> fn) { exchange_ = std::move(fn); }
+  /// Contact histories (keyed by id pair, seen from the lower id) to restore at the next build:
+  /// those a migrating particle brings along.
+  template <class Pairs, class WallPairs>
+  void carry_history(Pairs&& pairs, WallPairs&& wall_pairs) {
+    lists_.carry(std::forward<Pairs>(pairs), std::forward<WallPairs>(wall_pairs));
   }
 
   // ---- reading the state ----
@@ -547,11 +567,12 @@ class Solver {
     for (double r : p_.radius) rmax = std::max(rmax, r);
     const double cell = std::max(2.0 * rmax + skin_, 1e-12);
     grid_.build(settings_.box, p_.x, cell);
-    if (settings_.sort_every > 0 && builds_since_sort_++ % static_cast<unsigned>(settings_.sort_every) == 0) {
+    if (settings_.sort_every > 0 && ghost_begin_ >= p_.size() &&
+        builds_since_sort_++ % static_cast<unsigned>(settings_.sort_every) == 0) {
       p_.permute(grid_.cell_order());
       grid_.build(settings_.box, p_.x, cell);
     }
-    lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_);
+    lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_, owned_count());
     dirty_ = false;
   }
 
@@ -754,6 +775,8 @@ class Solver {
   std::vector<std::string> warnings_;
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;
   std::optional<GoodState> good_;
+  std::function<bool(bool)> exchange_;  ///< parallel/ only
+  std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;
   std::uint64_t step_ = 0;

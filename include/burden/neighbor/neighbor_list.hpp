@@ -67,16 +67,20 @@ class NeighborList {
   /// `id` are permanent particle ids (history keys).
   void build(const Box& box, const Walls& walls, const std::vector<Vec3>& x,
              const std::vector<double>& radius, const std::vector<double>& inv_mass,
-             const std::vector<std::uint64_t>& id, const CellGrid& grid, double skin) {
+             const std::vector<std::uint64_t>& id, const CellGrid& grid, double skin,
+             std::size_t owned = static_cast<std::size_t>(-1)) {
     std::vector<std::pair<Key, History>> old_pairs, old_walls;
     if constexpr (has_history) {
       collect(old_pairs, old_walls);
     }
+    // slots from `owned` on are ghosts (parallel/): they pair with owned particles only
+    const std::size_t n_own = std::min(owned, x.size());
     const std::size_t n = x.size();
     const NearestImage image(box);  // positions were wrapped just before the build
     offset.assign(n + 1, 0);
     partner.clear();
     for (std::size_t i = 0; i < n; ++i) {
+      if (i >= n_own) { offset[i + 1] = offset[i]; continue; }
       const Vec3 xi = x[i];
       const double ri = radius[i] + skin;
       const bool frozen_i = inv_mass[i] == 0.0;
@@ -92,7 +96,7 @@ class NeighborList {
     }
     wall_particle.clear();
     wall_index.clear();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n_own; ++i) {
       if (inv_mass[i] == 0.0) continue;
       for (std::size_t k = 0; k < walls.count(); ++k)
         if (walls.hit(k, x[i], false).distance < radius[i] + skin) {
@@ -116,8 +120,17 @@ class NeighborList {
   /// Number of history entries carried over by the last build (for tests and diagnostics).
   std::size_t carried_over() const noexcept { return carried_; }
 
- private:
+  /// A pair's key: (lower id, higher id); a wall pair's: (particle id, wall index).
   using Key = std::pair<std::uint64_t, std::uint64_t>;
+  using Entry = std::pair<Key, History>;
+  /// Histories from elsewhere (a particle migrating in from another rank brings its pairs'),
+  /// pair histories seen from the lower id: the next build restores those whose pair it lists.
+  void carry(std::vector<Entry> pairs, std::vector<Entry> wall_pairs) {
+    pending_.insert(pending_.end(), pairs.begin(), pairs.end());
+    pending_walls_.insert(pending_walls_.end(), wall_pairs.begin(), wall_pairs.end());
+  }
+
+ private:
 
   void collect(std::vector<std::pair<Key, History>>& pairs, std::vector<std::pair<Key, History>>& wl) {
     // The old list refers to the slots as they were at the last build, whose ids slot_id_ kept:
@@ -132,8 +145,13 @@ class NeighborList {
         }
     for (std::size_t k = 0; k < wall_particle.size(); ++k)
       if (!is_zero(wall_history[k])) wl.push_back({Key{slot_id_[wall_particle[k]], wall_index[k]}, wall_history[k]});
-    std::sort(pairs.begin(), pairs.end(), [](auto& a, auto& b) { return a.first < b.first; });
-    std::sort(wl.begin(), wl.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    // carried-in entries go last: a stable sort keeps this list's own first for a duplicate key
+    pairs.insert(pairs.end(), pending_.begin(), pending_.end());
+    wl.insert(wl.end(), pending_walls_.begin(), pending_walls_.end());
+    pending_.clear();
+    pending_walls_.clear();
+    std::stable_sort(pairs.begin(), pairs.end(), [](auto& a, auto& b) { return a.first < b.first; });
+    std::stable_sort(wl.begin(), wl.end(), [](auto& a, auto& b) { return a.first < b.first; });
   }
 
   void restore(const std::vector<std::pair<Key, History>>& pairs, const std::vector<std::pair<Key, History>>& wl,
@@ -162,6 +180,7 @@ class NeighborList {
 
   std::vector<Vec3> x_build_;
   std::vector<std::uint64_t> slot_id_;  // ids of the slots as they were at the last build
+  std::vector<Entry> pending_, pending_walls_;  // carried in since the last build (parallel/)
   std::uint64_t builds_ = 0;
   std::size_t carried_ = 0;
 };
