@@ -12,6 +12,7 @@ option(BURDEN_BUILD_TESTS "Build the Catch2 test suite" ${_burden_top})
 option(BURDEN_BUILD_EXAMPLES "Build the example drivers" ${_burden_top})
 option(BURDEN_BUILD_BENCH "Build the Google Benchmark programs" ${_burden_top})
 option(BURDEN_OPENMP "Provide burden::openmp (threaded force loops)" ON)
+option(BURDEN_MPI "Provide burden::mpi (domain decomposition over MPI) when MPI is found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND _burden_top)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -40,6 +41,19 @@ if(BURDEN_OPENMP)
   endif()
 endif()
 
+# Domain decomposition over MPI: a separate target, so only a user of parallel/mpi_comm.hpp pulls
+# in MPI; without MPI found the rest of the build is unchanged (parallel/comm.hpp needs none).
+if(BURDEN_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_library(burden_mpi INTERFACE)
+    add_library(burden::mpi ALIAS burden_mpi)
+    set_target_properties(burden_mpi PROPERTIES EXPORT_NAME mpi)
+    target_link_libraries(burden_mpi INTERFACE burden MPI::MPI_CXX)
+    target_compile_definitions(burden_mpi INTERFACE BURDEN_WITH_MPI=1)
+  endif()
+endif()
+
 # Warnings and tuning for our own targets only (never pushed onto consumers). burden never reads
 # errno after a math function; -fno-math-errno lets the compiler drop the check around every sqrt
 # of the contact kernels (7 % fewer instructions per step). Consumers may add it too.
@@ -64,6 +78,9 @@ install(DIRECTORY include/burden DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(_burden_targets burden)
 if(TARGET burden_openmp)
   list(APPEND _burden_targets burden_openmp)
+endif()
+if(TARGET burden_mpi)
+  list(APPEND _burden_targets burden_mpi)
 endif()
 install(TARGETS ${_burden_targets} EXPORT burdenTargets)
 install(EXPORT burdenTargets NAMESPACE burden:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)

@@ -1,0 +1,379 @@
+// SPDX-License-Identifier: MIT
+// burden: DomainSolver<Model, Comm>, the DEM step over slabs of the domain, one per rank.
+//
+// Each rank runs an ordinary Solver<Model> on the particles its slab owns plus ghosts, copies of
+// the particles of the adjacent slabs within one ghost depth (largest diameter + skin) of its faces.
+// The Solver's step is unchanged; its exchange hook, called after the drift, makes the ranks agree
+// on a rebuild (a max over ranks of "some particle moved half a skin": the same steps as a serial
+// run rebuilds on), and then
+//   * at a rebuild: owned particles that left the slab migrate to the neighbour (all arrays of the
+//     store, ids included, with the histories of their pairs and wall pairs), the slabs' cuts may
+//     move (balance_every), and the ghost layers are rebuilt; then the lists are rebuilt;
+//   * otherwise: every ghost is refreshed in place from its owner (position, velocity, spin and
+//     every other array), in the order of the last rebuild.
+// Rules that make np ranks give np = 1's results to round-off:
+//   * pairs: owned-owned once, as in a serial run; owned-ghost on both ranks, each keeping the force
+//     on its own particle (the ghost's is discarded); no ghost-ghost or ghost-wall pairs;
+//   * history: an owned-ghost pair's history lives on both ranks, each updating its own copy from
+//     the same inputs (they agree to round-off). A migrating particle brings every non-zero
+//     history of its pairs, keyed by the id pair and seen from the lower id, so a pair that was
+//     owned-owned on the sender finds its history on the receiver (the receiver's own copy wins
+//     where it has one);
+//   * counts: a contact is counted on the rank owning its lower id (owned-owned: once anyway);
+//   * periodic along the cut axis: the rank at each end sends its ghosts to the other end shifted
+//     by the box length; locally the axis is bounded (the ghosts are the images). Periodic axes
+//     across the cuts stay periodic in each rank's Solver, as in a serial run.
+// With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
+// Not yet here (docs/scaling.md): gas grid split, heat ghosts, checkpoints across rank counts,
+// adding or removing particles during a parallel run, OpenMP determinism across rank counts.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "../solver.hpp"
+#include "comm.hpp"
+#include "decomposition.hpp"
+#include "exchange.hpp"
+
+namespace burden::parallel {
+
+/// How the domain is cut and balanced.
+struct DomainOptions {
+  int axis = 1;              ///< slabs along this axis (y: the shaft height)
+  int balance_every = 0;     ///< rebalance at the first rebuild after this many steps (0: never)
+  int balance_bins = 512;    ///< histogram bins along the axis for the balancer
+  std::vector<double> cuts;  ///< initial cuts (ranks + 1); empty: equal slabs
+
+  void validate() const {
+    require("DomainOptions.axis", axis, Range::closed(0, 2));
+    require("DomainOptions.balance_every", balance_every, Range::closed(0, 1e9));
+    require("DomainOptions.balance_bins", balance_bins, Range::closed(1, 1e7));
+  }
+};
+
+/// Totals over all ranks.
+struct Totals {
+  std::int64_t particles = 0;
+  std::int64_t contacts = 0;  ///< particle-particle, each once
+  double mass = 0;            ///< kg, mobile particles
+  Vec3 momentum{};            ///< kg m/s
+  double kinetic_energy = 0;  ///< J, translational + rotational
+};
+
+/// One particle's state as gathered on rank 0, sorted by id.
+struct GatheredParticle {
+  std::uint64_t id;
+  Vec3 x, v, w;
+};
+
+template <class Model, class C = SerialComm>
+class DomainSolver {
+ public:
+  using solver_type = Solver<Model>;
+  using particles_type = typename solver_type::particles_type;
+  using list_type = NeighborList<typename solver_type::history_type>;
+  using Entry = typename list_type::Entry;
+
+  /// Every rank passes the same scene; each keeps the particles its slab owns. Particle ids are
+  /// the serial run's (the index in `particles`).
+  DomainSolver(C comm, MaterialTable materials, Walls walls, Settings global, const std::vector<ParticleSpec>& particles,
+               DomainOptions opt = {}, typename solver_type::law_type law = {})
+      : comm_(std::move(comm)), global_(global), opt_(std::move(opt)),
+        solver_(std::move(materials), std::move(walls), local_settings(global, particles), law) {
+    const int me = comm_.rank(), n = comm_.size();
+    const int ax = opt_.axis;
+    // every rank adds every particle in order (the ids are the serial run's), then drops the
+    // others'; a particle outside this rank's local box is added at a point inside it instead
+    const Box& lb = solver_.settings().box;
+    for (const ParticleSpec& s : particles) {
+      ParticleSpec t = s;
+      if (n > 1) {
+        if (!periodic() && !(s.x[ax] >= global_.box.lo[ax] && s.x[ax] <= global_.box.hi[ax]))
+          require("particle.x along the decomposition axis", s.x[ax], Range::closed(global_.box.lo[ax], global_.box.hi[ax]), "m");
+        t.x = global_.box.wrap(s.x);
+        if (owner_of(s.x) != me) t.x[ax] = 0.5 * (lb.lo[ax] + lb.hi[ax]);
+      }
+      solver_.add_particle(t);
+    }
+    if (n > 1) {
+      auto& p = solver_.particles();
+      std::vector<char> mine(particles.size());
+      for (std::size_t k = 0; k < particles.size(); ++k) mine[k] = owner_of(particles[k].x) == me;
+      solver_.remove_if([&](std::size_t i) { return !mine[p.id[i]]; });
+      build_ghosts();
+    }
+    solver_.prepare();
+    if (n > 1) solver_.set_exchange([this](bool need) { return exchange(need); });
+  }
+
+  DomainSolver(const DomainSolver&) = delete;  // the Solver's hook points at this object
+  DomainSolver& operator=(const DomainSolver&) = delete;
+
+  void step() { solver_.step(); }
+  void run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) solver_.step();
+  }
+
+  const C& comm() const noexcept { return comm_; }
+  const Slabs& slabs() const noexcept { return slabs_; }
+  solver_type& local() noexcept { return solver_; }
+  const solver_type& local() const noexcept { return solver_; }
+  std::size_t owned() const noexcept { return solver_.owned_count(); }
+  std::size_t ghosts() const noexcept { return solver_.size() - solver_.owned_count(); }
+  double ghost_depth() const noexcept { return depth_; }
+  std::uint64_t migrated() const noexcept { return migrated_; }     ///< particles sent away so far
+  std::uint64_t rebalances() const noexcept { return rebalances_; } ///< cut moves so far
+  double last_imbalance() const noexcept { return imbalance_; }     ///< max/mean owned, at the last balance
+
+  /// Owned-particle counts per rank (every rank gets them) and their max / mean.
+  std::vector<double> owned_counts() const {
+    std::vector<double> c(static_cast<std::size_t>(comm_.size()), 0.0);
+    c[static_cast<std::size_t>(comm_.rank())] = static_cast<double>(owned());
+    comm_.sum_in_place(c);
+    return c;
+  }
+  double imbalance_now() const { return imbalance(owned_counts()); }
+
+  /// Totals over all ranks (every rank gets them).
+  Totals totals() const {
+    const auto& p = solver_.particles();
+    const std::size_t no = owned();
+    Totals t;
+    double m = 0, e = 0;
+    Vec3 q{};
+    for (std::size_t i = 0; i < no; ++i) {
+      if (p.inv_mass[i] == 0.0) continue;
+      m += p.mass[i];
+      q += p.mass[i] * p.v[i];
+      e += 0.5 * p.mass[i] * norm2(p.v[i]) + 0.2 * p.mass[i] * p.radius[i] * p.radius[i] * norm2(p.w[i]);
+    }
+    std::int64_t contacts = 0;
+    solver_.for_each_contact([&](std::size_t i, std::size_t j, const contact::Geometry&, const auto&) {
+      if (j >= p.size()) return;  // a wall
+      if (j < no || p.id[i] < p.id[j]) ++contacts;
+    });
+    std::vector<double> s{m, q.x, q.y, q.z, e};
+    comm_.sum_in_place(s);
+    t.particles = comm_.sum(static_cast<std::int64_t>(no));
+    t.contacts = comm_.sum(contacts);
+    t.mass = s[0];
+    t.momentum = {s[1], s[2], s[3]};
+    t.kinetic_energy = s[4];
+    return t;
+  }
+
+  /// Every owned particle's id, position, velocity and spin, on rank 0 (sorted by id); empty
+  /// elsewhere. Positions wrapped into the global box along its periodic axes.
+  std::vector<GatheredParticle> gather() const {
+    const auto& p = solver_.particles();
+    Buffer mine;
+    Writer w(mine);
+    for (std::size_t i = 0; i < owned(); ++i) w.put(GatheredParticle{p.id[i], global_.box.wrap(p.x[i]), p.v[i], p.w[i]});
+    std::vector<GatheredParticle> out;
+    for (const Buffer& b : comm_.gather(mine)) {
+      Reader r(b);
+      while (!r.done()) out.push_back(r.template get<GatheredParticle>());
+    }
+    std::sort(out.begin(), out.end(), [](auto& a, auto& b) { return a.id < b.id; });
+    return out;
+  }
+
+ private:
+  /// The rank's Solver settings: a fixed skin (every rank the same), and along the cut axis a
+  /// bounded box one ghost depth beyond the global one (ghosts and periodic images fit in it).
+  Settings local_settings(const Settings& g, const std::vector<ParticleSpec>& particles) {
+    opt_.validate();
+    g.validate();
+    double rmax = 0;
+    for (const auto& s : particles) rmax = std::max(rmax, s.radius);
+    rmax = comm_.max(rmax);
+    Settings s = g;
+    s.skin = g.skin < 0.0 ? (rmax > 0 ? 0.2 * rmax : 1e-3) : g.skin;  // the Solver's own rule
+    depth_ = 2.0 * rmax + s.skin;
+    const int ax = opt_.axis;
+    slabs_ = opt_.cuts.empty() ? Slabs::uniform(g.box, comm_.size(), ax) : Slabs{ax, opt_.cuts};
+    require("DomainOptions.cuts count", static_cast<double>(slabs_.cut.size()),
+            Range::closed(comm_.size() + 1, comm_.size() + 1));
+    slabs_.validate(g.box, depth_);
+    if (comm_.size() > 1) {
+      s.box.periodic[ax] = false;
+      s.box.lo[ax] = g.box.lo[ax] - depth_;
+      s.box.hi[ax] = g.box.hi[ax] + depth_;
+      s.sort_every = 0;       // the Solver never sorts with ghosts in the store anyway
+      s.keep_state_every = 0; // a restore on one rank alone would break the others' ghosts
+    }
+    return s;
+  }
+
+  int owner_of(const Vec3& x) const { return slabs_.owner(global_.box.wrap(x)[opt_.axis]); }
+  int up() const { const int r = comm_.rank() + 1; return r < comm_.size() ? r : (periodic() ? 0 : -1); }
+  int down() const { const int r = comm_.rank() - 1; return r >= 0 ? r : (periodic() ? comm_.size() - 1 : -1); }
+  bool periodic() const { return global_.box.periodic[opt_.axis]; }
+
+  /// The hook: the ranks agree on a rebuild; then migrate and rebuild the ghosts, or refresh them.
+  bool exchange(bool need) {
+    const bool any = comm_.max(static_cast<std::int64_t>(need)) > 0;
+    ++steps_;
+    if (!any) {
+      refresh_ghosts();
+      return false;
+    }
+    // cuts move first, so one migration (with the histories) takes everyone home
+    if (opt_.balance_every > 0 && steps_ - last_balance_ >= static_cast<std::uint64_t>(opt_.balance_every)) {
+      last_balance_ = steps_;
+      balance();
+    }
+    migrate();
+    build_ghosts();
+    return true;
+  }
+
+  /// Owned particles whose slab is another rank's go to the neighbour towards it, with their
+  /// pairs' histories; repeated until every particle is home (more than one hop only after the
+  /// cuts moved by more than a slab; a particle forwarded so loses the histories its first hop
+  /// carried). Ghosts are dropped first.
+  void migrate() {
+    auto& p = solver_.particles();
+    const int me = comm_.rank(), ax = opt_.axis;
+    for (int pass = 0; pass < comm_.size(); ++pass) {
+      const std::size_t no = solver_.owned_count();
+      std::vector<int> dest(p.size(), me);
+      for (std::size_t i = 0; i < no; ++i) {
+        if (periodic()) p.x[i] = global_.box.wrap(p.x[i]);
+        dest[i] = slabs_.owner(p.x[i][ax]);
+      }
+      // histories first, while the store still matches the list's last build
+      std::vector<Entry> hp[2], hw[2];
+      Buffer out[2];
+      std::int64_t leaving = 0;
+      // 1: up, 0: down; round the shorter way across a periodic end
+      auto dir_of = [&](std::size_t i) {
+        if (!periodic()) return dest[i] > me ? 1 : 0;
+        const int n = comm_.size();
+        return (dest[i] - me + n) % n <= n / 2 ? 1 : 0;
+      };
+      if (pass == 0) {  // the store still matches the list's last build
+        for (int d = 0; d < 2; ++d)
+          histories_of(solver_.neighbors(), p.id,
+                       [&](std::size_t i) { return i < no && dest[i] != me && dir_of(i) == d; }, hp[d], hw[d]);
+      }
+      std::vector<std::size_t> gone;
+      std::uint64_t count[2] = {0, 0};
+      Buffer rec[2];
+      for (std::size_t i = 0; i < no; ++i)
+        if (dest[i] != me) {
+          pack_particle(p, i, rec[dir_of(i)]);
+          ++count[dir_of(i)];
+          gone.push_back(i);
+        }
+      leaving = static_cast<std::int64_t>(gone.size());
+      migrated_ += gone.size();
+      truncate(p, no);  // ghosts go; rebuilt after the migration
+      for (std::size_t k = gone.size(); k-- > 0;) p.swap_remove(gone[k]);
+      for (int d = 0; d < 2; ++d) {
+        Writer w(out[d]);
+        w.put(count[d]);
+        out[d].insert(out[d].end(), rec[d].begin(), rec[d].end());
+        pack_entries(hp[d], out[d]);
+        pack_entries(hw[d], out[d]);
+      }
+      Buffer in[2];
+      comm_.sendrecv(out[1], up(), in[0], down());  // up-going arrive from below
+      comm_.sendrecv(out[0], down(), in[1], up());
+      std::vector<Entry> cp, cw;
+      for (auto& b : in) {
+        if (b.empty()) continue;
+        Reader r(b);
+        const auto m = r.template get<std::uint64_t>();
+        for (std::uint64_t k = 0; k < m; ++k) {
+          const std::size_t i = unpack_particle(p, r);
+          if (periodic()) p.x[i] = global_.box.wrap(p.x[i]);
+        }
+        unpack_entries(r, cp);
+        unpack_entries(r, cw);
+      }
+      solver_.set_ghost_begin(p.size());
+      if (!cp.empty() || !cw.empty()) solver_.carry_history(std::move(cp), std::move(cw));
+      if (comm_.max(leaving) == 0) break;
+    }
+  }
+
+  /// Move the cuts to even the owned counts (balance_shift on the summed histogram).
+  void balance() {
+    const auto& p = solver_.particles();
+    const int ax = opt_.axis;
+    std::vector<double> hist(static_cast<std::size_t>(opt_.balance_bins), 0.0);
+    const double lo = global_.box.lo[ax], L = global_.box.length(ax);
+    for (std::size_t i = 0; i < solver_.owned_count(); ++i) {
+      const double s = (p.x[i][ax] - lo) / L * static_cast<double>(hist.size());
+      hist[static_cast<std::size_t>(std::clamp(s, 0.0, static_cast<double>(hist.size() - 1)))] += 1.0;
+    }
+    comm_.sum_in_place(hist);
+    imbalance_ = imbalance(slab_counts(slabs_, hist));
+    slabs_ = balance_shift(slabs_, hist, depth_);
+    ++rebalances_;
+  }
+
+  /// Owned particles within one ghost depth of a face go to the rank across it (shifted by the
+  /// box length across a periodic end); send lists are kept for the refreshes.
+  void build_ghosts() {
+    auto& p = solver_.particles();
+    const int me = comm_.rank(), n = comm_.size(), ax = opt_.axis;
+    const std::size_t no = solver_.owned_count();
+    truncate(p, no);
+    const double L = global_.box.length(ax);
+    for (int d = 0; d < 2; ++d) { send_[d].clear(); shift_[d] = Vec3{}; }
+    if (periodic()) {
+      if (me == 0) shift_[0][ax] = L;        // below rank 0 is the top of the box
+      if (me == n - 1) shift_[1][ax] = -L;
+    }
+    for (std::size_t i = 0; i < no; ++i) {
+      const double c = p.x[i][ax];
+      if (down() >= 0 && c < slabs_.lo(me) + depth_) send_[0].push_back(static_cast<std::uint32_t>(i));
+      if (up() >= 0 && c >= slabs_.hi(me) - depth_) send_[1].push_back(static_cast<std::uint32_t>(i));
+    }
+    Buffer out[2], in[2];
+    for (int d = 0; d < 2; ++d)
+      for (std::uint32_t i : send_[d]) pack_particle(p, i, out[d], shift_[d]);
+    comm_.sendrecv(out[1], up(), in[0], down());
+    comm_.sendrecv(out[0], down(), in[1], up());
+    for (auto& b : in) {
+      Reader r(b);
+      while (!r.done()) unpack_particle(p, r);
+    }
+    ghost_from_[0] = no;
+    ghost_from_[1] = no + in[0].size() / record_;
+    solver_.set_ghost_begin(no);
+  }
+
+  /// Every ghost overwritten from its owner's current state, same slots as at the last build.
+  void refresh_ghosts() {
+    auto& p = solver_.particles();
+    Buffer out[2], in[2];
+    for (int d = 0; d < 2; ++d)
+      for (std::uint32_t i : send_[d]) pack_particle(p, i, out[d], shift_[d]);
+    comm_.sendrecv(out[1], up(), in[0], down());
+    comm_.sendrecv(out[0], down(), in[1], up());
+    for (int d = 0; d < 2; ++d) {
+      Reader r(in[d]);
+      for (std::size_t i = ghost_from_[d]; !r.done(); ++i) unpack_particle_into(p, i, r);
+    }
+  }
+
+  C comm_;
+  Settings global_;
+  DomainOptions opt_;
+  Slabs slabs_;
+  double depth_ = 0;
+  solver_type solver_;
+  std::vector<std::uint32_t> send_[2];
+  Vec3 shift_[2];
+  std::size_t ghost_from_[2] = {0, 0};
+  std::size_t record_ = record_bytes<particles_type>();
+  std::uint64_t steps_ = 0, last_balance_ = 0, migrated_ = 0, rebalances_ = 0;
+  double imbalance_ = 1.0;
+};
+
+}  // namespace burden::parallel
