@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: MIT
+# The decomposition, the comm policies' serial half and the exchange need no MPI (label unit).
+burden_test(test_parallel SOURCES decomposition.cpp exchange.cpp)
+
+# The same bed on 1 and 2 ranks against a serial Solver run on rank 0 (label mpi); only with MPI.
+if(TARGET burden::mpi)
+  add_executable(test_parallel_mpi mpi_bed.cpp)
+  target_link_libraries(test_parallel_mpi PRIVATE burden::mpi burden_project_options)
+  # Two ranks on a CI box of two cores (or fewer) need --oversubscribe; a root CI container
+  # needs Open MPI's run-as-root consent.
+  set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  foreach(np 1 2)
+    add_test(NAME "test_parallel_mpi: np${np}"
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:test_parallel_mpi> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties("test_parallel_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
+                         TIMEOUT 120 PROCESSORS ${np})
+  endforeach()
+endif()

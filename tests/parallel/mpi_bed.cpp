@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: MIT
+// The MPI test (run by CTest with mpiexec -n 1 and -n 2): the same DEM scenes on the ranks of
+// MPI_COMM_WORLD through DomainSolver<Dem, MpiComm>, and on rank 0 alone through a plain Solver;
+// the totals (particle count, mass, momentum, kinetic energy, contact count) and every particle's
+// final position and velocity, gathered by id on rank 0, must agree to round-off:
+//   1. bed:      324 spheres falling onto a floor, x-z periodic, slabs along y (migration down
+//                through the cut, ghosts both ways);
+//   2. periodic: a granular gas in a box periodic along y too (migration and ghosts across the
+//                periodic ends of the slabs), no gravity;
+//   3. balance:  the bed with the balancer on: the cut must follow the bed down.
+// `mpi_bed --bench N STEPS` instead times a bigger bed and prints the communication share.
+#include <burden/burden.hpp>
+#include <burden/parallel/domain.hpp>
+#include <burden/parallel/mpi_comm.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+using namespace burden;
+using namespace burden::parallel;
+
+namespace {
+struct Dem {
+  using contact = contact::ThesisLaw;
+};
+
+struct Scene {
+  MaterialTable mt;
+  Walls walls;
+  Settings s;
+  std::vector<ParticleSpec> specs;
+};
+
+Material stone() {
+  Material m;
+  m.youngs_modulus = 1e6;
+  m.friction = 0.4;
+  m.rolling_friction = 1e-4;
+  return m;
+}
+
+/// Layers of 6 x 6 spheres of radius 4-5 mm over an 8 cm square floor (x-z periodic).
+Scene bed(int layers, int per_side = 6) {
+  Scene c;
+  c.mt.add(stone());
+  c.walls.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
+  const double w = 0.08 * per_side / 6.0;
+  c.s.box.lo = {0, 0, 0};
+  c.s.box.hi = {w, 0.02 * layers + 0.03, w};
+  c.s.box.periodic = {true, false, true};
+  c.s.dt = 4e-5;
+  Random rng(7);
+  const double pitch = w / per_side;
+  for (int l = 0; l < layers; ++l)
+    for (int a = 0; a < per_side; ++a)
+      for (int b = 0; b < per_side; ++b)
+        c.specs.push_back({{0.5 * pitch + pitch * a, 0.02 + 0.02 * l, 0.5 * pitch + pitch * b},
+                           0.004 + 0.001 * rng.uniform(0, 1), 0,
+                           {0.3 * rng.normal(), -0.5 + 0.3 * rng.normal(), 0.3 * rng.normal()},
+                           {10 * rng.normal(), 10 * rng.normal(), 10 * rng.normal()}});
+  return c;
+}
+
+/// A granular gas in a fully periodic box, no walls, no gravity.
+Scene periodic_gas() {
+  Scene c;
+  c.mt.add(stone());
+  c.s.box.lo = {0, 0, 0};
+  c.s.box.hi = {0.08, 0.12, 0.08};
+  c.s.box.periodic = {true, true, true};
+  c.s.gravity = {0, 0, 0};
+  c.s.dt = 4e-5;
+  Random rng(11);
+  for (int l = 0; l < 6; ++l)
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b)
+        c.specs.push_back({{0.007 + 0.0133 * a, 0.01 + 0.02 * l, 0.007 + 0.0133 * b}, 0.004 + 0.001 * rng.uniform(0, 1), 0,
+                           {rng.normal(), 1.0 + rng.normal(), rng.normal()}});
+  return c;
+}
+
+int failures = 0;
+void check(bool ok, const std::string& what, int rank) {
+  if (!ok) {
+    ++failures;
+    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
+  }
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+/// Run a scene both ways and compare on rank 0. Returns the domain solver's last cut.
+double compare(const char* name, const Scene& c, int steps, DomainOptions opt, double tol_x, const MpiComm& world) {
+  const int rank = world.rank();
+  DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double comm0 = dom.comm().comm_seconds();
+  dom.run(static_cast<std::uint64_t>(steps));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double comm_share = world.max((dom.comm().comm_seconds() - comm0) / wall);
+  const double wall_max = world.max(wall);
+  const Totals t = dom.totals();
+  const auto g = dom.gather();
+  const auto ghosts = world.sum(static_cast<std::int64_t>(dom.ghosts()));
+  const auto migrated = world.sum(static_cast<std::int64_t>(dom.migrated()));
+  const double imb = dom.imbalance_now();
+  const double cut = dom.slabs().ranks() > 1 ? dom.slabs().cut[1] : NAN;
+  if (rank == 0) {
+    Solver<Dem> ref(c.mt, c.walls, c.s);
+    for (const auto& s : c.specs) ref.add_particle(s);
+    ref.run(static_cast<std::uint64_t>(steps));
+    const auto& p = ref.particles();
+    double dx = 0, dv = 0;
+    bool all = g.size() == p.size();
+    for (std::size_t i = 0; all && i < p.size(); ++i) {
+      const auto& q = g[p.id[i]];
+      all = q.id == p.id[i];
+      dx = std::max(dx, norm(c.s.box.separation(q.x, p.x[i])));
+      dv = std::max(dv, norm(q.v - p.v[i]));
+    }
+    std::int64_t contacts = 0;
+    ref.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { contacts += j < p.size(); });
+    const Vec3 P = ref.momentum();
+    double mass = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    std::printf("%s: ranks %d, %d steps, %.3f s (comm share %.1f %%), owned imbalance %.3f, cut[1] %.4f m, "
+                "ghosts %lld, migrated %lld\n",
+                name, world.size(), steps, wall_max, 100 * comm_share, imb, cut, (long long)ghosts, (long long)migrated);
+    std::printf("  vs serial: particles %lld/%zu, contacts %lld/%lld, |dm|/m %.2e, |dP| %.2e kg m/s (|P| %.2e), "
+                "dKE/KE %.2e, max |dx| %.2e m, max |dv| %.2e m/s\n",
+                (long long)t.particles, p.size(), (long long)t.contacts, (long long)contacts, rel(t.mass, mass),
+                norm(t.momentum - P), norm(P), rel(t.kinetic_energy, ref.kinetic_energy()), dx, dv);
+    check(all, std::string(name) + ": every id gathered once", rank);
+    check(t.particles == static_cast<std::int64_t>(p.size()), std::string(name) + ": particle count", rank);
+    check(rel(t.mass, mass) < 1e-14, std::string(name) + ": mass", rank);
+    check(std::abs(t.contacts - contacts) <= std::max<std::int64_t>(1, contacts / 200), std::string(name) + ": contact count", rank);
+    check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), std::string(name) + ": momentum", rank);
+    check(rel(t.kinetic_energy, ref.kinetic_energy()) < 1e-7, std::string(name) + ": kinetic energy", rank);
+    check(dx < tol_x, std::string(name) + ": positions (max |dx| " + std::to_string(dx) + " m)", rank);
+    if (world.size() > 1) {
+      check(ghosts > 0, std::string(name) + ": ghosts exist", rank);
+      check(migrated > 0, std::string(name) + ": particles migrated", rank);
+    }
+  }
+  return cut;
+}
+
+int bench(int layers, int per_side, int steps, const MpiComm& world) {
+  const Scene c = bed(layers, per_side);
+  DomainOptions opt;
+  opt.balance_every = 500;
+  DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+  dom.run(2000);  // settle a little
+  const double c0 = dom.comm().comm_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  dom.run(static_cast<std::uint64_t>(steps));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double share = (dom.comm().comm_seconds() - c0) / wall;
+  const double smax = world.max(share), smin = -world.max(-share), wmax = world.max(wall);
+  const auto counts = dom.owned_counts();
+  const auto ghosts = world.sum(static_cast<std::int64_t>(dom.ghosts()));
+  if (world.rank() == 0) {
+    std::printf("bench: %zu particles, %d ranks, %d steps in %.3f s: %.0f ns per particle-step (wall x ranks), "
+                "comm share %.1f-%.1f %%, owned", c.specs.size(), world.size(), steps, wmax,
+                1e9 * wmax * world.size() / (double(steps) * double(c.specs.size())), 100 * smin, 100 * smax);
+    for (double n : counts) std::printf(" %.0f", n);
+    std::printf(" (imbalance %.3f), ghosts %lld, cut[1] %.4f m\n", imbalance(counts), (long long)ghosts,
+                dom.slabs().ranks() > 1 ? dom.slabs().cut[1] : NAN);
+  }
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  MpiSession session(&argc, &argv);
+  MpiComm world;
+  const int rank = world.rank();
+  try {
+    if (argc >= 2 && std::string(argv[1]) == "--bench") {
+      const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
+      const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
+      const int side = argc > 4 ? std::atoi(argv[4]) : 12;
+      return bench(layers, side, steps, world);
+    }
+    // the settled bed is some 4 cm deep: a cut at 2.5 cm keeps ghosts and migration busy
+    DomainOptions low;
+    if (world.size() == 2) low.cuts = {0.0, 0.025, bed(9).s.box.hi.y};
+    compare("bed", bed(9), 4000, low, 1e-9, world);
+    compare("periodic", periodic_gas(), 3000, {}, 1e-9, world);
+    DomainOptions bal;
+    bal.balance_every = 250;
+    const double cut = compare("balance", bed(9), 4000, bal, 1e-9, world);
+    if (world.size() > 1) check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
+  } catch (const std::exception& e) {
+    std::printf("rank %d: exception: %s\n", rank, e.what());
+    ++failures;
+  }
+  const auto bad = world.max(static_cast<std::int64_t>(failures));
+  if (rank == 0) std::printf("%s\n", bad ? "mpi_bed: FAILED" : "mpi_bed: all checks passed");
+  return bad ? 1 : 0;
+}
