@@ -6,9 +6,9 @@ burden_test(test_parallel SOURCES decomposition.cpp exchange.cpp)
 if(TARGET burden::mpi)
   add_executable(test_parallel_mpi mpi_bed.cpp)
   target_link_libraries(test_parallel_mpi PRIVATE burden::mpi burden_project_options)
-  # Two ranks on a CI box of two cores (or fewer) need --oversubscribe; a root CI container
-  # needs Open MPI's run-as-root consent.
-  set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  # Two ranks on a CI box of two cores (or fewer) need oversubscription, and a waiting rank had
+  # better yield its core; a root CI container needs Open MPI's run-as-root consent.
+  set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
   foreach(np 1 2)
     add_test(NAME "test_parallel_mpi: np${np}"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
