@@ -178,3 +178,13 @@ TEST_CASE("domain solver over SerialComm is the plain Solver, bit for bit") {
   for (std::size_t i = 0; i < p.size(); ++i) same += g[p.id[i]].x == ref.settings().box.wrap(p.x[i]);
   CHECK(same == p.size());
 }
+
+TEST_CASE("domain solver: a bad decomposition is refused naming the parameter") {
+  Bed bed;
+  DomainOptions opt;
+  opt.cuts = {0.0, 0.1, 0.2};  // two slabs for one rank
+  CHECK_THROWS_AS((DomainSolver<Dem>(SerialComm{}, bed.mt, bed.walls, bed.s, bed.specs, opt)), ParameterError);
+  DomainOptions ax;
+  ax.axis = 3;
+  CHECK_THROWS_AS((DomainSolver<Dem>(SerialComm{}, bed.mt, bed.walls, bed.s, bed.specs, ax)), ParameterError);
+}

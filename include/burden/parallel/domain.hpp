@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "../solver.hpp"
@@ -84,6 +85,11 @@ class DomainSolver {
         solver_(std::move(materials), std::move(walls), local_settings(global, particles), law) {
     const int me = comm_.rank(), n = comm_.size();
     const int ax = opt_.axis;
+    // the gas grid is not split and the thermal pair loop knows no ghosts yet (docs/scaling.md)
+    if (n > 1 && (solver_type::has_gas || solver_type::has_heat))
+      throw ParameterError("ranks", "parameter 'ranks' = " + std::to_string(n) +
+                                        " is out of range for a model with gas or heat; allowed: [1, 1] "
+                                        "(only the DEM step runs across ranks so far)");
     // every rank adds every particle in order (the ids are the serial run's), then drops the
     // others'; a particle outside this rank's local box is added at a point inside it instead
     const Box& lb = solver_.settings().box;
