@@ -141,6 +141,8 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
     check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), std::string(name) + ": momentum", rank);
     check(rel(t.kinetic_energy, ref.kinetic_energy()) < 1e-7, std::string(name) + ": kinetic energy", rank);
     check(dx < tol_x, std::string(name) + ": positions (max |dx| " + std::to_string(dx) + " m)", rank);
+    if (world.size() == 1)  // one rank is the plain Solver's code path: nothing may differ
+      check(dx == 0.0 && dv == 0.0 && t.kinetic_energy == ref.kinetic_energy(), std::string(name) + ": np1 bit for bit", rank);
     if (world.size() > 1) {
       check(ghosts > 0, std::string(name) + ": ghosts exist", rank);
       check(migrated > 0, std::string(name) + ": particles migrated", rank);

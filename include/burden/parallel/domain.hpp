@@ -124,6 +124,8 @@ class DomainSolver {
 
   const C& comm() const noexcept { return comm_; }
   const Slabs& slabs() const noexcept { return slabs_; }
+  /// This rank's Solver: slots [0, owned()) are its own particles, the rest ghosts. Its own sums
+  /// (kinetic_energy(), momentum(), contact_stats()...) count the ghosts too: use totals().
   solver_type& local() noexcept { return solver_; }
   const solver_type& local() const noexcept { return solver_; }
   std::size_t owned() const noexcept { return solver_.owned_count(); }
