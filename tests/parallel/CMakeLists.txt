@@ -6,6 +6,9 @@ burden_test(test_parallel SOURCES decomposition.cpp exchange.cpp)
 if(TARGET burden::mpi)
   add_executable(test_parallel_mpi mpi_bed.cpp)
   target_link_libraries(test_parallel_mpi PRIVATE burden::mpi burden_project_options)
+  if(TARGET burden::openmp)  # threads inside each rank (only beds of 2048+ particles per rank use them)
+    target_link_libraries(test_parallel_mpi PRIVATE burden::openmp)
+  endif()
   # Two ranks on a CI box of two cores (or fewer) need oversubscription, and a waiting rank had
   # better yield its core; a root CI container needs Open MPI's run-as-root consent.
   set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
@@ -16,4 +19,11 @@ if(TARGET burden::mpi)
     set_tests_properties("test_parallel_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
                          TIMEOUT 120 PROCESSORS ${np})
   endforeach()
+  if(TARGET burden::openmp)  # 2 ranks x 2 threads on a 4,320-sphere bed against a threaded serial run
+    add_test(NAME "test_parallel_mpi: np2 omp"
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:test_parallel_mpi> ${MPIEXEC_POSTFLAGS} --omp 30 2 2000)
+    set_tests_properties("test_parallel_mpi: np2 omp" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
+                         TIMEOUT 120 PROCESSORS 2)
+  endif()
 endif()

@@ -8,7 +8,9 @@
 //   2. periodic: a granular gas in a box periodic along y too (migration and ghosts across the
 //                periodic ends of the slabs), no gravity;
 //   3. balance:  the bed with the balancer on: the cut must follow the bed down.
-// `mpi_bed --bench N STEPS` instead times a bigger bed and prints the communication share.
+// `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
+// communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
+// pair loop inside each rank (built with burden::openmp).
 #include <burden/burden.hpp>
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
@@ -109,6 +111,9 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
   const auto migrated = world.sum(static_cast<std::int64_t>(dom.migrated()));
   const double imb = dom.imbalance_now();
   const double cut = dom.slabs().ranks() > 1 ? dom.slabs().cut[1] : NAN;
+  // the Solver threads its pair loop from 2048 slots (owned + ghosts) on: the smallest rank's
+  const auto local_min = -world.max(-static_cast<std::int64_t>(dom.local().size()));
+  const int threads = dom.local().threads();
   if (rank == 0) {
     Solver<Dem> ref(c.mt, c.walls, c.s);
     for (const auto& s : c.specs) ref.add_particle(s);
@@ -128,8 +133,9 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
     double mass = 0;
     for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
     std::printf("%s: ranks %d, %d steps, %.3f s (comm share %.1f %%), owned imbalance %.3f, cut[1] %.4f m, "
-                "ghosts %lld, migrated %lld\n",
-                name, world.size(), steps, wall_max, 100 * comm_share, imb, cut, (long long)ghosts, (long long)migrated);
+                "ghosts %lld, migrated %lld, threads %d (smallest rank's store %lld)\n",
+                name, world.size(), steps, wall_max, 100 * comm_share, imb, cut, (long long)ghosts, (long long)migrated,
+                threads, (long long)local_min);
     std::printf("  vs serial: particles %lld/%zu, contacts %lld/%lld, |dm|/m %.2e, |dP| %.2e kg m/s (|P| %.2e), "
                 "dKE/KE %.2e, max |dx| %.2e m, max |dv| %.2e m/s\n",
                 (long long)t.particles, p.size(), (long long)t.contacts, (long long)contacts, rel(t.mass, mass),
@@ -182,21 +188,30 @@ int main(int argc, char** argv) {
   MpiComm world;
   const int rank = world.rank();
   try {
-    if (argc >= 2 && std::string(argv[1]) == "--bench") {
+    if (argc >= 2 && std::string(argv[1]) == "--omp") {
+      // OpenMP inside each rank: a bed big enough (>= 2048 per rank) for the threaded pair loop
+      Scene c = bed(argc > 2 ? std::atoi(argv[2]) : 30, 12);
+      c.s.threads = argc > 3 ? std::atoi(argv[3]) : 2;
+      DomainOptions bal;  // the balancer keeps both ranks above the threading threshold
+      bal.balance_every = 250;
+      compare("omp bed", c, argc > 4 ? std::atoi(argv[4]) : 1000, bal, 1e-9, world);
+    } else if (argc >= 2 && std::string(argv[1]) == "--bench") {
       const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
       const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
       const int side = argc > 4 ? std::atoi(argv[4]) : 12;
       return bench(layers, side, steps, world);
+    } else {
+      // the settled bed is some 4 cm deep: a cut at 2.5 cm keeps ghosts and migration busy
+      DomainOptions low;
+      if (world.size() == 2) low.cuts = {0.0, 0.025, bed(9).s.box.hi.y};
+      compare("bed", bed(9), 4000, low, 1e-9, world);
+      compare("periodic", periodic_gas(), 3000, {}, 1e-9, world);
+      DomainOptions bal;
+      bal.balance_every = 250;
+      const double cut = compare("balance", bed(9), 4000, bal, 1e-9, world);
+      if (world.size() > 1)
+        check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
     }
-    // the settled bed is some 4 cm deep: a cut at 2.5 cm keeps ghosts and migration busy
-    DomainOptions low;
-    if (world.size() == 2) low.cuts = {0.0, 0.025, bed(9).s.box.hi.y};
-    compare("bed", bed(9), 4000, low, 1e-9, world);
-    compare("periodic", periodic_gas(), 3000, {}, 1e-9, world);
-    DomainOptions bal;
-    bal.balance_every = 250;
-    const double cut = compare("balance", bed(9), 4000, bal, 1e-9, world);
-    if (world.size() > 1) check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
     ++failures;
