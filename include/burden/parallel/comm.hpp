@@ -24,7 +24,9 @@ concept Comm = requires(const C c, double d, std::int64_t i, std::vector<double>
   { c.max(i) } -> std::same_as<std::int64_t>;
   c.sum_in_place(vd);
   c.sendrecv(b, 0, r, 0);
+  { c.gather(b) } -> std::same_as<std::vector<Buffer>>;
   c.barrier();
+  { c.comm_seconds() } -> std::convertible_to<double>;
 };
 
 /// One rank, no communication: rank 0 of 1, reductions are the identity, zero cost.

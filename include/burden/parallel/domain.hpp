@@ -69,7 +69,7 @@ struct GatheredParticle {
   Vec3 x, v, w;
 };
 
-template <class Model, class C = SerialComm>
+template <class Model, Comm C = SerialComm>
 class DomainSolver {
  public:
   using solver_type = Solver<Model>;
