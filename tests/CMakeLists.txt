@@ -23,7 +23,7 @@ function(burden_test name)
 endfunction()
 
 # Every test folder mirrors include/burden/.
-foreach(area core contact neighbor boundary fluid io analysis scenes system drag heat)
+foreach(area core contact neighbor boundary fluid io analysis scenes system drag heat stiff)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

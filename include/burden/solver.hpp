@@ -48,7 +48,8 @@ namespace burden {
 struct Settings {
   Box box;                          ///< domain; periodic axes wrap
   Vec3 gravity{0.0, -9.81, 0.0};    ///< m/s^2
-  double dt = 1.0e-5;               ///< s
+  double dt = 1.0e-5;               ///< s (with auto_dt: used only while no particle bounds it)
+  bool auto_dt = false;             ///< prepare() sets dt to TimeStepReport::recommended_dt()
   double skin = -1.0;               ///< Verlet skin, m; negative: 0.1 x the largest diameter
   double design_impact_speed = 5.0; ///< m/s, the fastest impact the dt check must survive
   bool check_time_step = true;      ///< refuse an unstable dt (ParameterError), warn above the fractions
@@ -481,12 +482,15 @@ class Solver {
       for (std::size_t k = 0; k < walls_.count(); ++k)
         for (double ra : {rmin[a], rmax[a]}) consider(a, ra, walls_.material(k), 0.0, true);
     }
+    if (settings_.auto_dt && std::isfinite(r.recommended_dt()) && r.recommended_dt() > 0.0)
+      settings_.dt = r.dt = r.recommended_dt();
     dt_report_ = r;
     if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) return;
     if (settings_.dt > r.largest_stable_dt)
       throw UnstableTimeStepError(settings_.dt, r.largest_stable_dt,
                                   "velocity Verlet on the stiffest contact at the design impact speed of " +
-                                      std::to_string(v) + " m/s; " + r.str());
+                                      std::to_string(v) + " m/s; " + r.str() +
+                                      "; or let Settings::auto_dt = true derive dt");
     if (r.warn()) {
       warnings_.push_back("time step: " + r.str() + "; burden warns above " +
                           std::to_string(int(100 * TimeStepReport::warn_fraction_rayleigh)) +

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // burden: time-step analysis. SI units (s, m/s).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -28,6 +29,16 @@ struct TimeStepReport {
   /// dt above this fraction of the Rayleigh time, or fewer steps per contact than this, warns.
   static constexpr double warn_fraction_rayleigh = 0.2;
   static constexpr double warn_steps_per_contact = 30.0;
+  /// Settings::auto_dt takes dt = recommended_dt(): well inside both warnings and the stability
+  /// bound, at most auto_fraction_rayleigh of the Rayleigh time, at least auto_steps_per_contact
+  /// steps per Hertz contact at the design impact speed, at most half the largest stable dt.
+  /// Infinite when the scene has no particle (nothing bounds dt).
+  static constexpr double auto_fraction_rayleigh = 0.1;
+  static constexpr double auto_steps_per_contact = 50.0;
+  double recommended_dt() const {
+    return std::min({auto_fraction_rayleigh * rayleigh_time, contact_time / auto_steps_per_contact,
+                     0.5 * largest_stable_dt});
+  }
   bool warn() const {
     return fraction_rayleigh() > warn_fraction_rayleigh || steps_per_contact() < warn_steps_per_contact;
   }
