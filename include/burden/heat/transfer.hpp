@@ -10,10 +10,14 @@
 // ones a scene uses and books the heat exchange rate (HER) of each. The update, every
 // `interval` DEM steps over dt_th = interval * dt, is backward Euler on the particles' network:
 //   (C_i/dt_th + sum_j G_ij + G_rad,i + G_wall,i) T_i' - sum_j G_ij T_j'
-//       = C_i/dt_th T_i + Q_gas,i + Q_rad,i(T_i) + G_rad,i T_i + G_wall,i T_wall
-// with radiation linearised about the current T_i (G_rad = 4 sigma e A T_i^3). The matrix is
+//       = C_i/dt_th T_i + Q_gas,i + G_rad,i T_local,i + G_wall,i T_wall
+// with radiation as its exact secant conductance at the current temperatures,
+// G_rad = sigma e A (T_local + T_i)(T_local^2 + T_i^2), so Q_rad = G_rad (T_local - T_i') (the
+// tangent 4 sigma e A T_i^3 with Q_rad(T_i) on the right overshoots T_local by far when a cold
+// particle of small capacity meets a hot environment over a long update). The matrix is
 // symmetric positive definite, so the update is unconditionally stable and never overshoots a
-// neighbour's temperature however stiff (small c_p, fines, high k); pair flows are antisymmetric,
+// neighbour's, the wall's or the environment's temperature however stiff (small c_p, fines, high
+// k, a long interval); pair flows are antisymmetric,
 // so conduction conserves energy exactly. The gas's heat Q_gas,i is held over the coupling
 // interval with an exponential effective conductance (fluid/coupling.hpp).
 #pragma once
@@ -232,7 +236,7 @@ class Engine {
       Q[i] += q_st_[i] + q_co_[i] + q_pf_[i];
     }
     for (const auto& rad : rad_terms_) {
-      const double q = rad.q0 - rad.G * (x[static_cast<Eigen::Index>(rad.i)] - T[rad.i]);
+      const double q = rad.G * (rad.T_local - x[static_cast<Eigen::Index>(rad.i)]);
       r.radiation += std::abs(q);
       r.net_radiation += q;
       Q[rad.i] += q;
@@ -266,7 +270,7 @@ class Engine {
   };
   struct RadTerm {
     std::size_t i;
-    double G, q0;
+    double G, T_local;
   };
   struct WallTerm {
     std::size_t i;
@@ -325,11 +329,10 @@ class Engine {
         const double Tl = Radiation::local_temperature(g.eps, g.T, mean, tcount[i]);
         const double e = mat[p.material[i]].emissivity;
         const double A = 4.0 * std::numbers::pi * p.radius[i] * p.radius[i];
-        const double q0 = rad.heat(e, A, Tl, T[i]);
-        const double G = rad.linear_conductance(e, A, T[i]);
+        const double G = rad.secant_conductance(e, A, Tl, T[i]);
         diag_[i] += G;
-        rhs_[i] += q0 + G * T[i];
-        rad_terms_.push_back({i, G, q0});
+        rhs_[i] += G * Tl;
+        rad_terms_.push_back({i, G, Tl});
       }
     }
   }
