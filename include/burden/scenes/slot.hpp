@@ -232,6 +232,7 @@ struct PourFill {
   double fill(const SlotGeometry& g, std::size_t count, RadiusOf&& radius_of, MaterialOf&& material_of,
               const Pattern& pattern, Add&& add) const {
     require("fill.solid_fraction", solid_fraction, Range::open(0.0, 0.45));
+    if (count == 0) return 0.0;  // nothing to pour (and no radius to size the hash cells by)
     Random rng(seed);
     double rmax = 0;
     for (std::size_t k = 0; k < count; ++k) {
