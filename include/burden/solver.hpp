@@ -158,10 +158,18 @@ class Solver {
       }
     const Material& m = materials_[s.material];
     const double mass = m.density * 4.0 / 3.0 * 3.141592653589793 * s.radius * s.radius * s.radius;
+    if (!(mass > 0.0 && std::isfinite(mass) && std::isfinite(2.5 / (mass * s.radius * s.radius)))) {
+      // a radius so small (or large) that its mass or moment of inertia under- or overflows
+      std::ostringstream msg;
+      msg << "parameter 'particle.radius' = " << s.radius << " m gives a sphere of material '" << m.name << "' ("
+          << m.density << " kg/m^3) the mass " << mass << " kg and the moment of inertia "
+          << 0.4 * mass * s.radius * s.radius << " kg m^2; allowed: a radius for which both are positive and finite";
+      throw ParameterError("particle.radius", msg.str());
+    }
     const std::uint64_t id = next_id_++;
     if constexpr (has_heat) {
       const double T = std::isnan(s.temperature) ? settings_.heat.initial_temperature : s.temperature;
-      require("particle.temperature", T, Range::positive(), "K");
+      require("particle.temperature", T, Range::temperature(), "K");
       p_.push_back(settings_.box.wrap(s.x), s.v, s.w, s.radius, mass, s.frozen, s.material, id);
       p_.template get<field::Temperature>().back() = T;
     } else {

@@ -114,6 +114,9 @@ struct Range {
   static Range left_open(double a, double b) { return {a, b, true, false}; }
   static Range closed(double a, double b) { return {a, b, false, false}; }
   static Range finite() { return {}; }
+  /// Temperatures, K: positive and at most 1e5 K, far above any solid's melting point, so that
+  /// radiation's T^4 and every enthalpy stay finite (1e300 K would make the heat update NaN).
+  static Range temperature() { return {0.0, 1.0e5, true, false}; }
 };
 
 /// Throw ParameterError unless value lies in range.

@@ -35,6 +35,8 @@ struct Material {
   void validate(const std::string& where = "material") const {
     require(where + ".density", density, Range::positive(), "kg/m^3");
     require(where + ".youngs_modulus", youngs_modulus, Range::positive(), "Pa");
+    // a subnormal E (4.9e-324 Pa) passes as positive, but 1/E overflows in the mixing rules: E* = 0
+    require(where + ".youngs_modulus", youngs_modulus, Range{1e-100, INFINITY, false, true}, "Pa");
     require(where + ".poisson_ratio", poisson_ratio, Range::open(-1.0, 0.5));
     require(where + ".friction", friction, Range::non_negative());
     require(where + ".rolling_friction", rolling_friction, Range::non_negative(), "m");

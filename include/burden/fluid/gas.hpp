@@ -57,7 +57,7 @@ struct GasProperties {
     require("gas.viscosity", viscosity, Range::positive(), "Pa s");
     require("gas.density", density, Range::positive(), "kg/m^3");
     require("gas.molar_mass", molar_mass, Range::positive(), "kg/mol");
-    require("gas.temperature", temperature, Range::positive(), "K");
+    require("gas.temperature", temperature, Range::temperature(), "K");
     require("gas.pressure", pressure, Range::positive(), "Pa");
     require("gas.conductivity", conductivity, Range::positive(), "W/(m K)");
     require("gas.heat_capacity", heat_capacity, Range::positive(), "J/(kg K)");
@@ -148,6 +148,8 @@ class GasSolver {
     s_.solver.validate();
     const std::size_t nc = g_.size();
     for (int a = 0; a < 3; ++a) require("gas.gravity", s_.gravity[a], Range::finite(), "m/s^2");
+    if (!std::isnan(s_.wall_temperature)) require("gas.wall_temperature", s_.wall_temperature, Range::temperature(), "K");
+    require("gas.wall_hydraulic_diameter", s_.wall_hydraulic_diameter, Range::non_negative(), "m (0: automatic)");
     p_.assign(nc, s_.gas.pressure);
     T_.assign(nc, s_.gas.temperature);
     eps_.assign(nc, 1.0);
@@ -330,7 +332,7 @@ class GasSolver {
       const std::string name = "gas.inlets[" + std::to_string(k) + "]";
       require(name + ".axis", in.axis, Range::closed(0, D - 1));
       require(name + ".velocity", in.velocity, Range::finite(), "m/s");
-      require(name + ".temperature", in.temperature, Range::positive(), "K");
+      require(name + ".temperature", in.temperature, Range::temperature(), "K");
       require(name + ".start_time", in.start_time, Range::finite(), "s");
       if (in.axis == o.axis && in.high_side == o.high_side)
         throw ParameterError(name, "parameter '" + name + "' lies on the outlet's side of the mesh; allowed: another side");
@@ -514,7 +516,9 @@ class GasSolver {
   }
 
   /// The diagonally dominant momentum and energy systems: BiCGSTAB with a diagonal
-  /// preconditioner, SparseLU where it does not converge.
+  /// preconditioner, SparseLU where it does not converge. A system SparseLU cannot factorise
+  /// either (singular, or non-finite coefficients) gives NaN: the SIMPLEC loop then stops with a
+  /// ConvergenceError, its fields restored (solving with a failed factorisation is undefined).
   static Eigen::VectorXd solve_nonsymmetric(const SpMat& A, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
                                             double tolerance, int max_iterations) {
     Eigen::BiCGSTAB<SpMat, Eigen::DiagonalPreconditioner<double>> solver;
@@ -525,6 +529,7 @@ class GasSolver {
     if (solver.info() == Eigen::Success) return x;
     Eigen::SparseLU<SpMat> lu;
     lu.compute(A);
+    if (lu.info() != Eigen::Success) return Eigen::VectorXd::Constant(rhs.size(), std::numeric_limits<double>::quiet_NaN());
     return lu.solve(rhs);
   }
 
@@ -691,7 +696,8 @@ class GasSolver {
     if (n <= direct_limit) {
       if (!ldlt_.ready) { ldlt_.solver.analyzePattern(A); ldlt_.ready = true; }
       ldlt_.solver.factorize(A);
-      pc = ldlt_.solver.solve(rhs);
+      pc = ldlt_.solver.info() == Eigen::Success ? Eigen::VectorXd(ldlt_.solver.solve(rhs))
+                                                 : Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
     } else {
       // The correction need not be exact each iteration: a residual of 1e-8 of the imbalance it
       // corrects leaves that much for the next SIMPLEC iteration, far below the mass tolerance.

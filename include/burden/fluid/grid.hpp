@@ -40,6 +40,10 @@ class Cartesian {
       require(std::string("grid.hi.") + axis_name[a], hi[a], Range::open(lo[a], INFINITY), "m");
     }
     for (int a = 0; a < D; ++a) require(std::string("grid.cells.") + axis_name[a], cells[a], Range::closed(1, 1 << 20));
+    double total = 1.0;
+    for (int a = 0; a < D; ++a) total *= cells[a];
+    // cells are numbered in 32 bits where particles are spread over them (fluid::CellWeight)
+    require("grid cells total", total, Range::closed(1, 4294967295.0));
     n_ = {1, 1, 1};
     for (int a = 0; a < D; ++a) n_[a] = cells[a];
     for (int a = 0; a < 3; ++a) h_[a] = (hi[a] - lo[a]) / n_[a];

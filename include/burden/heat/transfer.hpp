@@ -100,12 +100,12 @@ struct Settings {
 
   void validate() const {
     require("heat.interval", interval, Range::closed(1, 1e9), "DEM steps");
-    require("heat.initial_temperature", initial_temperature, Range::positive(), "K");
-    require("heat.ambient_temperature", ambient_temperature, Range::positive(), "K");
+    require("heat.initial_temperature", initial_temperature, Range::temperature(), "K");
+    require("heat.ambient_temperature", ambient_temperature, Range::temperature(), "K");
     require("heat.ambient_void_fraction", ambient_void_fraction, Range::left_open(0.0, 1.0));
     for (std::size_t k = 0; k < wall_temperature.size(); ++k)
       if (!std::isnan(wall_temperature[k]))
-        require("heat.wall_temperature[" + std::to_string(k) + "]", wall_temperature[k], Range::positive(), "K");
+        require("heat.wall_temperature[" + std::to_string(k) + "]", wall_temperature[k], Range::temperature(), "K");
     require("heat.tolerance", tolerance, Range::positive());
   }
 };

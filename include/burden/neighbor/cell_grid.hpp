@@ -24,7 +24,8 @@ class CellGrid {
     for (;;) {
       double total = 1;
       for (int k = 0; k < 3; ++k) {
-        n_[k] = std::max(1, static_cast<int>(std::floor(box.length(k) / cell)));
+        // clamped before the cast: a huge box over a tiny cell must not overflow int
+        n_[k] = static_cast<int>(std::clamp(std::floor(box.length(k) / cell), 1.0, 1.0e9));
         total *= n_[k];
       }
       if (total <= n_max) break;

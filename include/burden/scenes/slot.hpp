@@ -46,7 +46,7 @@ struct SlotInlets {
     require("inlets.height", height, Range::positive(), "m");
     require("inlets.width", width, Range::positive(), "m");
     require("inlets.velocity", velocity, Range::non_negative(), "m/s");
-    require("inlets.temperature", temperature, Range::positive(), "K");
+    require("inlets.temperature", temperature, Range::temperature(), "K");
     require("inlets.start_time", start_time, Range::finite(), "s");
   }
 };
@@ -240,8 +240,10 @@ struct PourFill {
       require("particle.radius", r, Range::positive(), "m");
       rmax = std::max(rmax, r);
     }
-    // grid hash of placed spheres, cells of 2 rmax
-    const double c = 2.0 * rmax;
+    // grid hash of placed spheres, cells of 2 rmax, but at most about 1024 along the slot's
+    // longest side (tiny spheres in a big slot: larger cells only hold more spheres each, whereas
+    // 2 rmax cells would number beyond memory, and beyond int)
+    const double c = std::max(2.0 * rmax, std::max({g.width, g.depth, g.top()}) / 1024.0);
     const int nx = std::max(1, static_cast<int>(std::ceil(g.width / c)) + 2);
     const int nz = std::max(1, static_cast<int>(std::floor(g.depth / c)));
     std::vector<std::vector<std::pair<Vec3, double>>> cells;

@@ -57,7 +57,7 @@ struct SlotStudySettings {
     }
     require("study.dt", dt, Range::positive(), "s");
     require("study.settle_time", settle_time, Range::non_negative(), "s");
-    require("study.feed_temperature", feed_temperature, Range::positive(), "K");
+    require("study.feed_temperature", feed_temperature, Range::temperature(), "K");
     require("study.mesh_cells_x", mesh_cells_x, Range::closed(1, 1e5));
     require("study.mesh_cells_y", mesh_cells_y, Range::closed(1, 1e5));
     inlets.validate();
