@@ -289,7 +289,7 @@ void all_at_once() {
           ++n;
         }
   s.prepare();
-  const double mass0 = n * s.particles().mass[0];
+  const double mass0 = static_cast<double>(n) * s.particles().mass[0];
   std::size_t charged = 0;
   const auto removed = study.discharge_step([&](std::uint64_t, const scenes::Removed&) { ++charged; });
   INFO("model " << typeid(Model).name() << ": " << n << " spheres");
