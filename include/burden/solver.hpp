@@ -48,7 +48,8 @@ namespace burden {
 struct Settings {
   Box box;                          ///< domain; periodic axes wrap
   Vec3 gravity{0.0, -9.81, 0.0};    ///< m/s^2
-  double dt = 1.0e-5;               ///< s
+  double dt = 1.0e-5;               ///< s (with auto_dt: used only while no particle bounds it)
+  bool auto_dt = false;             ///< prepare() sets dt to TimeStepReport::recommended_dt()
   double skin = -1.0;               ///< Verlet skin, m; negative: 0.1 x the largest diameter
   double design_impact_speed = 5.0; ///< m/s, the fastest impact the dt check must survive
   bool check_time_step = true;      ///< refuse an unstable dt (ParameterError), warn above the fractions
@@ -172,10 +173,18 @@ class Solver {
       }
     const Material& m = materials_[s.material];
     const double mass = m.density * 4.0 / 3.0 * 3.141592653589793 * s.radius * s.radius * s.radius;
+    if (!(mass > 0.0 && std::isfinite(mass) && std::isfinite(2.5 / (mass * s.radius * s.radius)))) {
+      // a radius so small (or large) that its mass or moment of inertia under- or overflows
+      std::ostringstream msg;
+      msg << "parameter 'particle.radius' = " << s.radius << " m gives a sphere of material '" << m.name << "' ("
+          << m.density << " kg/m^3) the mass " << mass << " kg and the moment of inertia "
+          << 0.4 * mass * s.radius * s.radius << " kg m^2; allowed: a radius for which both are positive and finite";
+      throw ParameterError("particle.radius", msg.str());
+    }
     const std::uint64_t id = next_id_++;
     if constexpr (has_heat) {
       const double T = std::isnan(s.temperature) ? settings_.heat.initial_temperature : s.temperature;
-      require("particle.temperature", T, Range::positive(), "K");
+      require("particle.temperature", T, Range::temperature(), "K");
       p_.push_back(settings_.box.wrap(s.x), s.v, s.w, s.radius, mass, s.frozen, s.material, id);
       p_.template get<field::Temperature>().back() = T;
     } else {
@@ -625,12 +634,15 @@ class Solver {
       for (std::size_t k = 0; k < walls_.count(); ++k)
         for (double ra : {rmin[a], rmax[a]}) consider(a, ra, walls_.material(k), 0.0, true);
     }
+    if (settings_.auto_dt && std::isfinite(r.recommended_dt()) && r.recommended_dt() > 0.0)
+      settings_.dt = r.dt = r.recommended_dt();
     dt_report_ = r;
     if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) return;
     if (settings_.dt > r.largest_stable_dt)
       throw UnstableTimeStepError(settings_.dt, r.largest_stable_dt,
                                   "velocity Verlet on the stiffest contact at the design impact speed of " +
-                                      std::to_string(v) + " m/s; " + r.str());
+                                      std::to_string(v) + " m/s; " + r.str() +
+                                      "; or let Settings::auto_dt = true derive dt");
     if (r.warn()) {
       warnings_.push_back("time step: " + r.str() + "; burden warns above " +
                           std::to_string(int(100 * TimeStepReport::warn_fraction_rayleigh)) +
