@@ -7,7 +7,9 @@
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -84,6 +86,25 @@ Bed settled_bed(const BedSpec& spec, const std::string& path) {
     std::fclose(f);
   }
   return bed;
+}
+
+/// The thesis's 25,000-sphere bed, or BURDEN_BENCH_PARTICLES spheres in a slot scaled (width and
+/// height alike) to hold them at the same packing.
+inline BedSpec spec_from_environment() {
+  BedSpec s;
+  if (const char* n = std::getenv("BURDEN_BENCH_PARTICLES")) {
+    s.count = std::strtoul(n, nullptr, 10);
+    const double scale = std::sqrt(static_cast<double>(s.count) / 25000.0);
+    s.width *= scale;
+    s.height *= scale;
+  }
+  return s;
+}
+
+/// settled_bed cached in the working folder as slot_bed_<count>.bin.
+template <class Model>
+Bed cached_bed(const BedSpec& spec) {
+  return settled_bed<Model>(spec, "slot_bed_" + std::to_string(spec.count) + ".bin");
 }
 
 }  // namespace bench

@@ -149,16 +149,7 @@ struct Thesis {
   using contact = contact::ThesisLaw;
 };
 
-bench::BedSpec spec() {
-  bench::BedSpec s;
-  if (const char* n = std::getenv("BURDEN_BENCH_PARTICLES")) {
-    s.count = std::strtoul(n, nullptr, 10);
-    const double scale = std::sqrt(static_cast<double>(s.count) / 25000.0);
-    s.width *= scale;
-    s.height *= scale;
-  }
-  return s;
-}
+bench::BedSpec spec() { return bench::spec_from_environment(); }
 
 /// What Coupling::exchange reads of the particles.
 struct Cloud {
@@ -171,7 +162,7 @@ struct Cloud {
 template <class Drag, class Map>
 void BM_Exchange(benchmark::State& state) {
   const auto sp = spec();
-  const bench::Bed bed = bench::settled_bed<Thesis>(sp, "slot_bed_" + std::to_string(sp.count) + ".bin");
+  const bench::Bed bed = bench::cached_bed<Thesis>(sp);
   const auto g = bench::geometry(sp);
   Cloud p;
   p.x = bed.x;

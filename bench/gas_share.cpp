@@ -52,16 +52,7 @@ struct SlotGas {
   using porosity = fluid::DividedVolume;
 };
 
-bench::BedSpec spec() {
-  bench::BedSpec s;
-  if (const char* n = std::getenv("BURDEN_BENCH_PARTICLES")) {
-    s.count = std::strtoul(n, nullptr, 10);
-    const double scale = std::sqrt(static_cast<double>(s.count) / 25000.0);
-    s.width *= scale;
-    s.height *= scale;
-  }
-  return s;
-}
+bench::BedSpec spec() { return bench::spec_from_environment(); }
 
 double cpu_seconds() {
   timespec t{};
@@ -77,7 +68,7 @@ void BM_GasShare(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const bool ideal = state.range(2) != 0;
   const auto sp = spec();
-  const bench::Bed bed = bench::settled_bed<Thesis>(sp, "slot_bed_" + std::to_string(sp.count) + ".bin");
+  const bench::Bed bed = bench::cached_bed<Thesis>(sp);
   const auto g = bench::geometry(sp);
   Settings set;
   set.box = g.box();

@@ -28,16 +28,7 @@ struct HertzMindlin {
   using contact = contact::Law<contact::HertzDamped, contact::MindlinTangential, contact::ConstantRolling>;
 };
 
-bench::BedSpec spec() {
-  bench::BedSpec s;
-  if (const char* n = std::getenv("BURDEN_BENCH_PARTICLES")) {
-    s.count = std::strtoul(n, nullptr, 10);
-    const double scale = std::sqrt(static_cast<double>(s.count) / 25000.0);
-    s.width *= scale;
-    s.height *= scale;
-  }
-  return s;
-}
+bench::BedSpec spec() { return bench::spec_from_environment(); }
 
 /// Streaming bandwidth (triad a = b + s c over 3 x 32 MiB, best of 7), bytes/s.
 double bandwidth() {
@@ -66,7 +57,7 @@ BENCHMARK(BM_StreamTriad)->Iterations(1);
 template <class Model>
 void BM_SlotBed(benchmark::State& state) {
   const auto s = spec();
-  const bench::Bed bed = bench::settled_bed<Thesis>(s, "slot_bed_" + std::to_string(s.count) + ".bin");
+  const bench::Bed bed = bench::cached_bed<Thesis>(s);
   const auto g = bench::geometry(s);
   Settings set;
   set.box = g.box();

@@ -74,21 +74,12 @@ constexpr int chunk = 10;  // steps per timed chunk: a multiple of both interval
 // solver's as bench_slot_bed, fewer for the heat solvers, whose steps at interval 1 cost 5-15 times more
 constexpr int warmup_dem = 200, warmup_heat = 50;
 
-bench::BedSpec spec() {
-  bench::BedSpec s;
-  if (const char* n = std::getenv("BURDEN_BENCH_PARTICLES")) {
-    s.count = std::strtoul(n, nullptr, 10);
-    const double scale = std::sqrt(static_cast<double>(s.count) / 25000.0);
-    s.width *= scale;
-    s.height *= scale;
-  }
-  return s;
-}
+bench::BedSpec spec() { return bench::spec_from_environment(); }
 
 const bench::Bed& bed() {
   static const bench::Bed b = [] {
     const auto s = spec();
-    return bench::settled_bed<Thesis>(s, "slot_bed_" + std::to_string(s.count) + ".bin");
+    return bench::cached_bed<Thesis>(s);
   }();
   return b;
 }
