@@ -290,6 +290,8 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
         "wall / centre descent | plug, upper half | stagnant, low centre | quasi-stagnant, above the screws | funnel, above the tips | zone shares stag/quasi/plug/funnel |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<Window> finals, previous;
+  std::vector<analysis::FlowZones> final_zones;  // each run's, against its plug speed
+  std::vector<double> plug_speeds;
   double set_rate_any = nan;
   for (SlotRun& r : runs) {
     const FieldSeries& f = r.f;
@@ -343,6 +345,8 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     const double wall = 0.5 * (descent(f, fin, 0.3 * top, 0.8 * top, 0, 1) + descent(f, fin, 0.3 * top, 0.8 * top, f.nx - 1, f.nx));
     const double centre = descent(f, fin, 0.3 * top, 0.8 * top, q, f.nx - q);
     const analysis::FlowZones zones(f.nx, f.ny, fin.u, fin.phi, v_ref);
+    final_zones.push_back(zones);
+    plug_speeds.push_back(v_ref);
     // where the zones lie: each zone's expected region; per zone, the share of its region's bed
     // cells that are of it (coverage) and the share of its cells that lie in its region (precision)
     const double screw = screw_fraction * W;
@@ -466,9 +470,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
        << "| run | solid velocity difference | solid fraction difference (mean abs) | same zone | own noise: velocity / solid fraction |\n"
        << "|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      const double v_ref = plug_speed(runs[0].f, finals[0]);
-      const analysis::FlowZones z0(runs[0].f.nx, runs[0].f.ny, finals[0].u, finals[0].phi, v_ref);
-      const analysis::FlowZones zk(runs[k].f.nx, runs[k].f.ny, finals[k].u, finals[k].phi, plug_speed(runs[k].f, finals[k]));
+      const analysis::FlowZones &z0 = final_zones[0], &zk = final_zones[k];
       std::size_t same = 0, full = 0;
       for (std::size_t c = 0; c < z0.size() && c < zk.size(); ++c) {
         if (z0.zone(c) == analysis::Zone::empty && zk.zone(c) == analysis::Zone::empty) continue;
@@ -493,8 +495,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
       zc.stagnant *= scale;
       zc.quasi_stagnant *= scale;
       zc.funnel_speed = 1.0 + 0.5 * scale;  // the excess over the plug speed scales
-      const analysis::FlowZones z(runs[k].f.nx, runs[k].f.ny, finals[k].u, finals[k].phi,
-                                  plug_speed(runs[k].f, finals[k]), zc);
+      const analysis::FlowZones z(runs[k].f.nx, runs[k].f.ny, finals[k].u, finals[k].phi, plug_speeds[k], zc);
       md << " | " << pct(z.fraction(analysis::Zone::stagnant)) << "/" << pct(z.fraction(analysis::Zone::quasi_stagnant))
          << "/" << pct(z.fraction(analysis::Zone::plug)) << "/" << pct(z.fraction(analysis::Zone::funnel));
     }
