@@ -572,6 +572,7 @@ class Solver {
         if (std::isfinite(hit.distance)) fn(std::size_t(i), w, hit.distance, std::size_t(walls_.material(w)));
       }
     };
+    thermal_.set_threads(threads_used());
     thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls);
     if (thermal_.bad_particle() >= 0) {
       const std::uint64_t id = p_.id[static_cast<std::size_t>(thermal_.bad_particle())];

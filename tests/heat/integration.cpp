@@ -350,3 +350,29 @@ TEST_CASE("thermal interval: updates every N DEM steps, and the error that carri
     CHECK(T[0] + T[1] == Approx(1400.0).epsilon(1e-10));  // conserved at any interval
   }
 }
+
+TEST_CASE("the thermal solve leaves Eigen's own thread setting as it found it", "[heat][integration]") {
+  struct Cond {
+    using contact = contact::ThesisLaw;
+    using heat = heat::Transfer<heat::StaticConduction>;
+  };
+  Settings st;
+  st.box.hi = {0.3, 0.3, 0.3};
+  st.dt = 1e-3;
+  st.check_time_step = false;
+  st.gravity = {0, 0, 0};
+  st.threads = 1;
+  Solver<Cond> s(one_material(2500, 1, 5), Walls{}, st);
+  s.add_particle({{0.1, 0.15, 0.15}, 0.03, 0, {}, {}, true, 1000.0});
+  s.add_particle({{0.159, 0.15, 0.15}, 0.03, 0, {}, {}, true, 400.0});
+  s.prepare();
+#ifdef EIGEN_HAS_OPENMP  // this test is linked with OpenMP where the build has it (CMakeLists.txt)
+  const int before = Eigen::nbThreads();
+  Eigen::setNbThreads(before + 2);  // a user's own setting, whatever it is
+  for (int k = 0; k < 3; ++k) s.step();
+  CHECK(Eigen::nbThreads() == before + 2);
+  Eigen::setNbThreads(before);
+#else
+  WARN("built without OpenMP: Eigen has one thread, nothing to hold");
+#endif
+}

@@ -212,6 +212,10 @@ class Engine {
     A.setFromTriplets(trip_.begin(), trip_.end());
     Eigen::Map<Eigen::VectorXd> b(rhs_.data(), static_cast<Eigen::Index>(n));
     Eigen::VectorXd x0 = Eigen::Map<Eigen::VectorXd>(T.data(), static_cast<Eigen::Index>(n));
+    // Lower|Upper makes Eigen multiply with the row-major transpose, which it threads over all
+    // OpenMP threads once nnz > 20000: held to the solver's count, or a 1-thread run forks a
+    // spinning team every CG iteration (14 % of a 2,960-sphere run)
+    const EigenThreads eigen_threads(threads_);
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
     cg.setTolerance(s_.tolerance);
     cg.setMaxIterations(1000);
@@ -286,11 +290,22 @@ class Engine {
     bad_ = -1;
   }
 
+  /// OpenMP threads the implicit solve may use (the solver's own count; 0: Eigen's default).
+  void set_threads(int n) noexcept { threads_ = n; }
+
   /// Index of a particle whose temperature went non-finite or non-positive in the last update, or -1.
   long bad_particle() const noexcept { return bad_; }
   void clear_bad() noexcept { bad_ = -1; }
 
  private:
+  /// Eigen's thread count for a scope (a process-wide setting in Eigen), put back at its end.
+  struct EigenThreads {
+    int before = Eigen::nbThreads();
+    explicit EigenThreads(int n) { if (n > 0) Eigen::setNbThreads(n); }
+    ~EigenThreads() { Eigen::setNbThreads(before); }
+    EigenThreads(const EigenThreads&) = delete;
+    EigenThreads& operator=(const EigenThreads&) = delete;
+  };
   struct Pair {
     std::size_t i, j;
     double g_static, g_coll, g_pfp;
@@ -431,6 +446,7 @@ class Engine {
  private:
   H h_;
   Settings s_;
+  int threads_ = 0;
   HeatRates rates_, totals_;
   std::uint64_t updates_ = 0, sweep_ = 0;
   long bad_ = -1;
