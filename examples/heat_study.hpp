@@ -24,6 +24,8 @@
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 
+#include "checkpoint_options.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -90,10 +92,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out;
   double progress_seconds = 5;
-  std::string checkpoint_every;  ///< "0.5" (simulated s) or "2000steps"; empty: none
-  double checkpoint_wall = 0;    ///< wall-clock s between checkpoints; 0: none
-  std::string checkpoint;        ///< path; empty: <out>/checkpoint.bin
-  std::string restart;           ///< a checkpoint to go on from
+  examples::CheckpointOptions checkpoints;
 };
 
 /// The options every heat example shares; the caller adds its own and the rates' help.
@@ -166,11 +165,7 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
   app.add_option("--out", o.out, "output folder (one per run)")->capture_default_str();
   app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
-  app.add_option("--checkpoint-every", o.checkpoint_every,
-                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)");
-  app.add_option("--checkpoint-wall", o.checkpoint_wall, "write a checkpoint every so many wall-clock seconds");
-  app.add_option("--checkpoint", o.checkpoint, "checkpoint file (default <out>/checkpoint.bin)");
-  app.add_option("--restart", o.restart,
+  examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, with the same options (the scene's shape is checked). It "
                  "holds the settled bed(s), the finished cases' results and the running case (study, curves, energy "
                  "books, averaging window, VTK series; its history.csv is cut back to the checkpoint): the curves, "
@@ -542,12 +537,11 @@ class Checkpoints {
  public:
   /// `program` goes into the composition: one heat study does not restart from another's file.
   Checkpoints(const Options& o, const std::string& program)
-      : path_(o.checkpoint.empty() ? o.out + "/checkpoint.bin" : o.checkpoint),
+      : path_(o.checkpoints.file(o.out)),
         composition_(Study::checkpoint_composition() + "; " + program) {
-    if (!o.checkpoint_every.empty()) policy_.set_every(o.checkpoint_every);
-    policy_.every_wall = o.checkpoint_wall;
-    if (!o.restart.empty()) {
-      from_.emplace(o.restart);
+    policy_ = o.checkpoints.policy();
+    if (!o.checkpoints.restart.empty()) {
+      from_.emplace(o.checkpoints.restart);
       from_->require_composition(composition_);
       auto in = from_->section("app:cases");
       const auto n = in.read<std::uint64_t>();

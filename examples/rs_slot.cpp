@@ -24,6 +24,8 @@
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 
+#include "checkpoint_options.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -64,10 +66,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out = "rs_slot_out";
   double progress_seconds = 5;
-  std::string checkpoint_every;  // "0.5" (simulated s) or "2000steps"; empty: none
-  double checkpoint_wall = 0;    // wall-clock s between checkpoints; 0: none
-  std::string checkpoint;        // path; empty: <out>/checkpoint.bin
-  std::string restart;           // a checkpoint to go on from
+  examples::CheckpointOptions checkpoints;
 };
 
 void apply_preset(Options& o) {
@@ -166,10 +165,10 @@ int run(const Options& o) {
     h.push_back("zone");
     return h;
   }();
-  if (o.restart.empty()) {
+  if (o.checkpoints.restart.empty()) {
     study.pour();
   } else {
-    io::load_checkpoint(o.restart, study, [&](const io::CheckpointReader& r) {
+    io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
       auto in = r.section("app:rs_slot");
       std::vector<std::pair<std::uint64_t, int>> bands;
       in.get(rs, bands);
@@ -179,7 +178,7 @@ int run(const Options& o) {
       in.finish();
       band.insert(bands.begin(), bands.end());
     });
-    std::cout << "rs_slot: restarted from " << o.restart << " at step " << solver.step_count() << ", t = "
+    std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
               << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
   }
   const std::uint64_t first_step = solver.step_count();  // of this process (the throughput below)
@@ -191,7 +190,7 @@ int run(const Options& o) {
             << "\nrs_slot: " << solver.time_step_report().str() << "\n";
 
   io::write_walls_vtp(out + "walls.vtp", solver.walls(), solver.settings().box);
-  io::CsvWriter history = o.restart.empty()
+  io::CsvWriter history = o.checkpoints.restart.empty()
                               ? io::CsvWriter(out + "history.csv", history_header)
                               : io::CsvWriter(out + "history.csv", history_header, io::CsvWriter::Resume{rs.history_bytes});
   // fields.csv begins with the discharge
@@ -204,11 +203,9 @@ int run(const Options& o) {
 
   // checkpoints: every --checkpoint-every / --checkpoint-wall, and on SIGINT or SIGTERM
   io::StopSignal stop;
-  io::CheckpointPolicy policy;
-  if (!o.checkpoint_every.empty()) policy.set_every(o.checkpoint_every);
-  policy.every_wall = o.checkpoint_wall;
+  io::CheckpointPolicy policy = o.checkpoints.policy();
   policy.start(solver.time(), solver.step_count());
-  const std::string checkpoint_path = o.checkpoint.empty() ? out + "checkpoint.bin" : o.checkpoint;
+  const std::string checkpoint_path = o.checkpoints.file(out);
   auto write_checkpoint = [&] {
     const auto w0 = std::chrono::steady_clock::now();
     rs.history_bytes = history.bytes();
@@ -481,11 +478,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
   app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
-  app.add_option("--checkpoint-every", o.checkpoint_every,
-                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)");
-  app.add_option("--checkpoint-wall", o.checkpoint_wall, "write a checkpoint every so many wall-clock seconds");
-  app.add_option("--checkpoint", o.checkpoint, "checkpoint file (default <out>/checkpoint.bin)");
-  app.add_option("--restart", o.restart,
+  examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, with the same options (the scene's shape is checked): the "
                  "solver, gas, screws, charger, the height bands, the averaging window, the VTK series and history.csv "
                  "and fields.csv (cut back to the checkpoint) all continue as if the run had not stopped; on SIGINT or "
