@@ -181,6 +181,10 @@ class Solver {
           << 0.4 * mass * s.radius * s.radius << " kg m^2; allowed: a radius for which both are positive and finite";
       throw ParameterError("particle.radius", msg.str());
     }
+    if (prepared_) {  // checked before anything changes: a refused particle leaves no trace
+      check_new_radius(s.radius);
+      check_new_time_step(s.material, s.radius);
+    }
     const std::uint64_t id = next_id_++;
     if constexpr (has_heat) {
       const double T = std::isnan(s.temperature) ? settings_.heat.initial_temperature : s.temperature;
@@ -191,7 +195,6 @@ class Solver {
       p_.push_back(settings_.box.wrap(s.x), s.v, s.w, s.radius, mass, s.frozen, s.material, id);
     }
     dirty_ = true;
-    if (prepared_) check_new_radius(s.radius);
     return id;
   }
 
@@ -603,12 +606,18 @@ class Solver {
 
   /// Rayleigh time, Hertz contact time and the stability bound over every pair of particle
   /// materials and sizes present (and particle-wall pairs) at the design impact speed.
-  void analyse_time_step() {
+  /// `extra`: a particle about to be added after prepare() (its material and radius) counted in,
+  /// and dt then never changed (auto_dt applies at prepare() only).
+  void analyse_time_step(std::optional<std::pair<std::size_t, double>> extra = std::nullopt) {
     const std::size_t nm = materials_.size();
     std::vector<double> rmin(nm, INFINITY), rmax(nm, 0.0);
     for (std::size_t i = 0; i < p_.size(); ++i) {
       rmin[p_.material[i]] = std::min(rmin[p_.material[i]], p_.radius[i]);
       rmax[p_.material[i]] = std::max(rmax[p_.material[i]], p_.radius[i]);
+    }
+    if (extra) {
+      rmin[extra->first] = std::min(rmin[extra->first], extra->second);
+      rmax[extra->first] = std::max(rmax[extra->first], extra->second);
     }
     TimeStepReport r;
     r.dt = settings_.dt;
@@ -635,15 +644,25 @@ class Solver {
       for (std::size_t k = 0; k < walls_.count(); ++k)
         for (double ra : {rmin[a], rmax[a]}) consider(a, ra, walls_.material(k), 0.0, true);
     }
-    if (settings_.auto_dt && std::isfinite(r.recommended_dt()) && r.recommended_dt() > 0.0)
+    if (!extra && settings_.auto_dt && std::isfinite(r.recommended_dt()) && r.recommended_dt() > 0.0)
       settings_.dt = r.dt = r.recommended_dt();
-    dt_report_ = r;
-    if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) return;
+    if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) {
+      dt_report_ = r;
+      dt_rmin_ = std::move(rmin);
+      dt_rmax_ = std::move(rmax);
+      return;
+    }
     if (settings_.dt > r.largest_stable_dt)
       throw UnstableTimeStepError(settings_.dt, r.largest_stable_dt,
                                   "velocity Verlet on the stiffest contact at the design impact speed of " +
                                       std::to_string(v) + " m/s; " + r.str() +
-                                      "; or let Settings::auto_dt = true derive dt");
+                                      (extra ? "; the particle added after prepare() (material '" +
+                                                   materials_[extra->first].name + "', radius " +
+                                                   std::to_string(extra->second) + " m) is not added"
+                                             : std::string("; or let Settings::auto_dt = true derive dt")));
+    dt_report_ = r;
+    dt_rmin_ = std::move(rmin);
+    dt_rmax_ = std::move(rmax);
     if (r.warn()) {
       warnings_.push_back("time step: " + r.str() + "; burden warns above " +
                           std::to_string(int(100 * TimeStepReport::warn_fraction_rayleigh)) +
@@ -651,6 +670,13 @@ class Solver {
                           std::to_string(int(TimeStepReport::warn_steps_per_contact)) + " steps per contact");
       std::cerr << "burden: warning: " << warnings_.back() << '\n';
     }
+  }
+
+  /// A particle added mid-run whose material and size lie outside those prepare() analysed (a
+  /// smaller or a larger sphere has a shorter contact) is checked against dt before it is added.
+  void check_new_time_step(std::size_t material, double r) {
+    if (material < dt_rmin_.size() && r >= dt_rmin_[material] && r <= dt_rmax_[material]) return;
+    analyse_time_step(std::pair<std::size_t, double>{material, r});
   }
 
   void check_new_radius(double r) {
@@ -909,6 +935,7 @@ class Solver {
   CellGrid grid_;
   ContactStats stats_;
   TimeStepReport dt_report_;
+  std::vector<double> dt_rmin_, dt_rmax_;  ///< per material, the sizes dt_report_ covers
   std::vector<std::string> warnings_;
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;
   std::optional<GoodState> good_;

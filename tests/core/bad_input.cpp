@@ -155,6 +155,40 @@ TEST_CASE("An unstable dt throws UnstableTimeStepError with the largest stable d
   CHECK(good.time_step_report().largest_stable_dt == Approx(limit).epsilon(1e-12));
 }
 
+TEST_CASE("A particle added mid-run whose contact dt cannot resolve is refused and not added", "[core][errors]") {
+  Material m;  // E 1e7, rho 2500, e 0.8
+  MaterialTable mt;
+  mt.add(m);
+  const double R = 0.03, mass = m.density * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+  Settings s = small_settings();
+  const contact::HertzDamped hertz;
+  const auto pair = hertz.pair(mt.pair(0, 0));
+  s.dt = 0.9 * hertz.max_stable_dt(pair, mass / 2, R / 2, s.design_impact_speed);
+  Solver<M> sol(mt, Walls{}, s);
+  sol.add_particle({{0.2, 0.5, 0.5}, R});
+  sol.add_particle({{0.4, 0.5, 0.5}, R});
+  sol.prepare();
+  sol.step();
+  // the same size again: nothing to check, accepted
+  CHECK_NOTHROW(sol.add_particle({{0.6, 0.5, 0.5}, R}));
+  CHECK(sol.size() == 3);
+  // a sphere a quarter the size has a contact too short for this dt: refused before it is added
+  try {
+    sol.add_particle({{0.8, 0.5, 0.5}, R / 4});
+    FAIL("no UnstableTimeStepError for a small sphere added after prepare()");
+  } catch (const UnstableTimeStepError& e) {
+    INFO(e.what());
+    CHECK(e.largest_stable_dt() < s.dt);
+    CHECK_THAT(e.what(), Contains("'dt'") && Contains("added after prepare()") && Contains("is not added"));
+  }
+  CHECK(sol.size() == 3);
+  CHECK(sol.settings().dt == s.dt);  // never changed mid-run
+  CHECK_NOTHROW(sol.step());
+  // a larger sphere is slower and passes; the report then covers it
+  CHECK_NOTHROW(sol.add_particle({{0.8, 0.5, 0.5}, 1.5 * R}));
+  CHECK(sol.size() == 4);
+}
+
 TEST_CASE("A non-finite state throws NonFiniteError and the solver keeps the last good state", "[core][errors]") {
   Settings s = small_settings();
   s.keep_state_every = 1000;
