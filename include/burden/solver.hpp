@@ -228,7 +228,7 @@ class Solver {
       if constexpr (has_gas) thermal_.gas_conductivity_ = coupling_.gas().settings().gas.conductivity;
     }
     if constexpr (has_gas) {
-      coupling_.check(p_);
+      coupling_.check(p_, owned_count());
       couple();
     }
     prepared_ = true;
@@ -303,6 +303,9 @@ class Solver {
   /// Called each step after the drift with whether this rank's lists need a rebuild; returns
   /// whether to rebuild (the driver makes the ranks agree and exchanges particles in between).
   void set_exchange(std::function<bool(bool)> fn) { exchange_ = std::move(fn); }
+  /// With gas: the reductions that make each coupling step the whole domain's while this rank
+  /// maps only its owned particles (fluid::SplitRanks; the mesh is replicated on every rank).
+  void set_reduce_cells(fluid::SplitRanks ranks) requires(has_gas) { ranks_ = std::move(ranks); }
   /// Contact histories (keyed by id pair, seen from the lower id) to restore at the next build:
   /// those a migrating particle brings along.
   template <class Pairs, class WallPairs>
@@ -536,14 +539,20 @@ class Solver {
   /// not converge restores the last good state (particles and gas) and rethrows.
   void couple() requires(has_gas) {
     const double dt_gas = settings_.dt * coupling_.settings().interval;
-    try {
+    // a serial run takes SerialRanks: the exchange compiles with no reduction at all
+    auto exchange = [&](const auto& ranks) {
       if constexpr (has_convection) {
         const fluid::ThermalExchange hx{p_.template get<field::Temperature>(), heat_capacity_,
                                         p_.template get<field::GasHeat>()};
-        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>(), &hx);
+        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>(), &hx, owned_count(), ranks);
       } else {
-        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>());
+        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>(), nullptr, owned_count(),
+                           ranks);
       }
+    };
+    try {
+      if (ranks_) exchange(ranks_);
+      else exchange(fluid::SerialRanks{});
     } catch (const ConvergenceError&) {
       restore_good_state();
       throw;
@@ -912,6 +921,7 @@ class Solver {
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
+  [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoCoupling> ranks_;  ///< parallel/ only
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;

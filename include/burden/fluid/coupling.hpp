@@ -18,11 +18,16 @@
 // same heat (exact energy exchange).
 // Interpolating with the weights that deposited K makes the exchange exact: the drag summed over
 // particles equals sum_c beta_c V_c (u_c - v_s,c), the drag of the gas's cells, to round-off.
+// Split over ranks (parallel/domain.hpp), the mesh is replicated: each rank maps only its owned
+// particles, the ranks' deposits are summed in one packed reduction before the gas step (every rank
+// then solves the same gas from the same inputs), and forces go to the owned particles only.
 #pragma once
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
 #include <numbers>
 #include <type_traits>
 #include <variant>
@@ -75,6 +80,24 @@ struct ThermalExchange {
   std::vector<double>& gas_heat;             ///< W, written: Q_i held over the interval
 };
 
+/// One rank holds every particle: no reduction, the default of Coupling::exchange (compiles to
+/// nothing).
+struct SerialRanks {
+  static constexpr bool split = false;
+  void sum(std::vector<double>&) const noexcept {}
+  double max(double v) const noexcept { return v; }
+};
+
+/// The particles split over ranks, the mesh replicated (parallel/domain.hpp sets it): `sum`
+/// replaces a packed vector by its element-wise sum over ranks, `max` returns the max over ranks.
+/// Every rank must get bit-identical results (MPI_Allreduce does), or the gas states drift apart.
+struct SplitRanks {
+  static constexpr bool split = true;
+  std::function<void(std::vector<double>&)> sum;
+  std::function<double(double)> max;
+  explicit operator bool() const noexcept { return static_cast<bool>(sum); }
+};
+
 template <drag::DragLaw Drag, PorosityMap Map, int D, class Convection = void>
 class Coupling {
  public:
@@ -98,21 +121,27 @@ class Coupling {
   double total_seconds() const noexcept { return total_seconds_; }
   double total_gas_seconds() const noexcept { return total_gas_seconds_; }
   std::uint64_t exchanges() const noexcept { return exchanges_; }
-  /// Force per cell that the particles exert on the gas at the last exchange, N.
+  /// Force per cell that the particles exert on the gas at the last exchange, N (split over
+  /// ranks: this rank's owned particles' share; the report's gas_reaction is the whole domain's).
   const std::vector<Vec3>& reaction() const noexcept { return reaction_; }
+  /// Bytes summed over ranks by the exchanges so far (0 in a serial run).
+  std::uint64_t reduced_bytes() const noexcept { return reduced_bytes_; }
   /// Drag coefficient of each particle at the last exchange, kg/s.
   const std::vector<double>& particle_drag_coefficient() const noexcept { return K_; }
 
   /// Checks before a run: the mesh covers the particles, the cells are large enough for the map.
+  /// Only particles [0, owned) are checked: the rest are ghosts (parallel/), whose owner checks
+  /// them (across a periodic cut they sit shifted by the box length, outside the mesh).
   template <class P>
-  void check(const P& p) const {
+  void check(const P& p, std::size_t owned = std::size_t(-1)) const {
     const grid_type& g = gas_.grid();
+    const std::size_t n = std::min(owned, p.size());
     double rmax = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) rmax = std::max(rmax, p.radius[i]);
+    for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
     if constexpr (requires { map_.check_resolution(g, rmax); })
-      if (p.size()) map_.check_resolution(g, rmax);
+      if (n) map_.check_resolution(g, rmax);
     if (!s_.require_coverage) return;
-    for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       if (!g.contains(p.x[i])) {
         const Vec3& x = p.x[i];
         throw ParameterError("gas grid", "parameter 'gas grid' does not cover particle id " + std::to_string(p.id[i]) +
@@ -123,13 +152,16 @@ class Coupling {
   }
 
   /// One coupling step over a gas time step dt_gas ending at `time`; writes each particle's
-  /// fluid force (drag + pressure gradient) to fluid_force.
-  template <class P>
+  /// fluid force (drag + pressure gradient) to fluid_force. Split over ranks: only particles
+  /// [0, owned) are this rank's (the rest, ghosts, are neither mapped nor given a force), and
+  /// `ranks` sums the deposits and the report over ranks (SplitRanks).
+  template <class P, class Ranks = SerialRanks>
   const CouplingReport& exchange(const P& p, double dt_gas, double time, std::vector<Vec3>& fluid_force,
-                                 const ThermalExchange* heat = nullptr) {
+                                 const ThermalExchange* heat = nullptr, std::size_t owned = std::size_t(-1),
+                                 const Ranks& ranks = {}) {
     const auto t0 = std::chrono::steady_clock::now();
     const grid_type& g = gas_.grid();
-    const std::size_t n = p.size(), nc = g.size();
+    const std::size_t n = std::min(owned, p.size()), nc = g.size();
     const double V = g.volume();
     CouplingReport r;
     // 1. weights and void fraction
@@ -146,6 +178,12 @@ class Coupling {
       }
       offset_[i + 1] = static_cast<std::uint32_t>(cells_.size());
       if (w.count == 0) ++r.outside;
+    }
+    // split over ranks: a cell near a cut holds solid of both sides' particles
+    if constexpr (Ranks::split) {
+      double outside = static_cast<double>(r.outside);
+      sum_over_ranks(ranks, {&solid_}, {&outside});
+      r.outside = static_cast<std::size_t>(outside);
     }
     auto& eps = gas_.void_fraction();
     void_fraction_from_solid(g, std::span<const double>(solid_), s_.clamp, eps);
@@ -196,6 +234,18 @@ class Coupling {
         for (int a = 0; a < D; ++a) gas_.drag_velocity(a)[cw.cell] += share * p.v[i][a];
       }
     }
+    if constexpr (Ranks::split) {  // every rank steps the gas from the whole domain's deposits
+      std::vector<double>* cells[D + 3] = {&beta};
+      std::size_t k = 1;
+      for (int a = 0; a < D; ++a) cells[k++] = &gas_.drag_velocity(a);
+      if constexpr (has_heat)
+        if (heat) {
+          cells[k++] = &gas_.exchange_conductance();
+          cells[k++] = &gas_.exchange_source();
+        }
+      sum_over_ranks(ranks, std::span(cells, k), {});
+      r.max_relaxation = ranks.max(r.max_relaxation);  // so that every rank refuses, or none
+    }
     if (r.max_relaxation > s_.max_relaxation) {
       const double limit = dt_gas * s_.max_relaxation / r.max_relaxation;
       throw ParameterError("coupling.interval",
@@ -217,7 +267,7 @@ class Coupling {
       grad_p_[c] = gas_.pressure_gradient(c);
     }
     reaction_.assign(nc, Vec3{});
-    fluid_force.resize(n);
+    fluid_force.resize(p.size());  // ghosts (split over ranks) keep what their owner sent
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 u{}, gp{};
       for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
@@ -254,9 +304,19 @@ class Coupling {
         r.drag_of_cells[a] += bv * cell_u_[c][a] - vs;
       }
     }
-    // the z drag of a slab mesh: the gas has no z velocity, the particles' own v_z is what is drained
+    // the z drag of a slab mesh: the gas has no z velocity, the particles' own v_z is what is
+    // drained (the cells' z sum above is exactly 0, so subtracting the sum is the same bits)
+    double drained = 0.0;
     if constexpr (D == 2)
-      for (std::size_t i = 0; i < n; ++i) r.drag_of_cells.z -= offset_[i] == offset_[i + 1] ? 0.0 : K_[i] * p.v[i].z;
+      for (std::size_t i = 0; i < n; ++i) drained += offset_[i] == offset_[i + 1] ? 0.0 : K_[i] * p.v[i].z;
+    // split over ranks: the particle sums (reaction_ too) hold this rank's owned particles; the
+    // cells' drag is from the summed beta, the same on every rank
+    if constexpr (Ranks::split)
+      sum_over_ranks(ranks, {},
+                     {&r.particle_force.x, &r.particle_force.y, &r.particle_force.z, &r.drag_on_particles.x,
+                      &r.drag_on_particles.y, &r.drag_on_particles.z, &r.gas_reaction.x, &r.gas_reaction.y,
+                      &r.gas_reaction.z, &r.heat_to_particles, &drained});
+    r.drag_of_cells.z -= drained;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     total_seconds_ += r.seconds;
     total_gas_seconds_ += r.gas_seconds;
@@ -283,6 +343,27 @@ class Coupling {
 
  private:
   static double volume_of(double r) noexcept { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+  /// The per-cell arrays and the scalars, packed into one vector, summed over ranks, unpacked.
+  template <class Ranks>
+  void sum_over_ranks(const Ranks& ranks, std::span<std::vector<double>* const> cells,
+                      std::initializer_list<double*> scalars) {
+    pack_.clear();
+    for (const auto* a : cells) pack_.insert(pack_.end(), a->begin(), a->end());
+    for (const double* x : scalars) pack_.push_back(*x);
+    ranks.sum(pack_);
+    auto it = pack_.cbegin();
+    for (auto* a : cells) {
+      std::copy(it, it + static_cast<std::ptrdiff_t>(a->size()), a->begin());
+      it += static_cast<std::ptrdiff_t>(a->size());
+    }
+    for (double* x : scalars) *x = *it++;
+    reduced_bytes_ += pack_.size() * sizeof(double);
+  }
+  template <class Ranks>
+  void sum_over_ranks(const Ranks& ranks, std::initializer_list<std::vector<double>*> cells,
+                      std::initializer_list<double*> scalars) {
+    sum_over_ranks(ranks, std::span<std::vector<double>* const>(cells.begin(), cells.size()), scalars);
+  }
   static GasSettings with_energy(GasSettings g) {
     if constexpr (has_heat) g.energy = true;
     return g;
@@ -298,8 +379,9 @@ class Coupling {
   std::vector<double> solid_, K_, G_eff_;
   [[no_unique_address]] std::conditional_t<has_heat, Convection, std::monostate> conv_{};
   std::vector<Vec3> cell_u_, grad_p_, reaction_;
+  std::vector<double> pack_;  ///< split over ranks: the deposits on their way to the reduction
   double total_seconds_ = 0.0, total_gas_seconds_ = 0.0;
-  std::uint64_t exchanges_ = 0;
+  std::uint64_t exchanges_ = 0, reduced_bytes_ = 0;
 };
 
 }  // namespace burden::fluid
