@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // parallel/comm.hpp and exchange.hpp without MPI: the serial policy, particle records with policy
 // fields, history records keyed by id pair, the neighbour list's carried-in histories, and a
-// DomainSolver over SerialComm being the plain Solver bit for bit.
+// DomainSolver over SerialComm being the plain Solver bit for bit (with gas too).
 #include <catch2/catch.hpp>
 
 #include <burden/burden.hpp>
 #include <burden/parallel/domain.hpp>
+
+#include "gas_scene.hpp"
 
 #include <cstring>
 #include <vector>
@@ -177,6 +179,45 @@ TEST_CASE("domain solver over SerialComm is the plain Solver, bit for bit") {
   std::size_t same = 0;
   for (std::size_t i = 0; i < p.size(); ++i) same += g[p.id[i]].x == ref.settings().box.wrap(p.x[i]);
   CHECK(same == p.size());
+}
+
+TEST_CASE("domain solver over SerialComm with gas is the plain gas Solver, bit for bit") {
+  // one rank takes the coupling's serial path (no reduction, every particle mapped): the same
+  // particles, the same gas fields, the same coupling report, bit for bit
+  const test::GasBed bed(6);
+  Solver<test::GasDem> ref(bed.mt, bed.walls, bed.s, bed.coupling());
+  for (const auto& s : bed.specs) ref.add_particle(s);
+  DomainSolver<test::GasDem> dom(SerialComm{}, bed.mt, bed.walls, bed.s, bed.coupling(), bed.specs);
+  ref.run(400);
+  dom.run(400);
+  REQUIRE(ref.coupling().exchanges() == 21);  // at prepare, then every 20 steps
+  CHECK(dom.local().coupling().exchanges() == 21);
+  CHECK(dom.local().coupling().reduced_bytes() == 0);
+  const auto& a = ref.gas();
+  const auto& b = dom.local().gas();
+  CHECK(a.pressure() == b.pressure());
+  CHECK(a.face_velocity(0) == b.face_velocity(0));
+  CHECK(a.face_velocity(1) == b.face_velocity(1));
+  CHECK(a.void_fraction() == b.void_fraction());
+  const auto& ra = ref.coupling().last_report();
+  const auto& rb = dom.local().coupling().last_report();
+  CHECK(ra.particle_force == rb.particle_force);
+  CHECK(ra.gas_reaction == rb.gas_reaction);
+  CHECK(ra.drag_of_cells == rb.drag_of_cells);
+  CHECK(norm(ra.particle_force) > 0.0);
+  const Totals t = dom.totals();
+  CHECK(t.kinetic_energy == ref.kinetic_energy());
+  const auto g = dom.gather();
+  const auto& p = ref.particles();
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    same += g[p.id[i]].x == ref.settings().box.wrap(p.x[i]) && g[p.id[i]].v == p.v[i];
+  CHECK(same == p.size());
+  // the guard against drifting replicas sees one rank, and a checksum that follows the gas
+  CHECK(dom.gas_replicas_agree());
+  const auto h = dom.gas_checksum();
+  dom.run(20);
+  CHECK(dom.gas_checksum() != h);
 }
 
 TEST_CASE("domain solver: a bad decomposition is refused naming the parameter") {

@@ -8,6 +8,10 @@
 //   2. periodic: a granular gas in a box periodic along y too (migration and ghosts across the
 //                periodic ends of the slabs), no gravity;
 //   3. balance:  the bed with the balancer on: the cut must follow the bed down.
+//   4. gas:      a bed settling in a slot with gas blown through it (gas_scene.hpp), the mesh
+//                replicated on the ranks: trajectories and totals as above, the gas pressure and
+//                velocity fields against the serial run's, the interphase momentum balance over
+//                the ranks, and the ranks' gas replicas bit-identical after every coupling step.
 // `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
 // communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
 // pair loop inside each rank (built with burden::openmp).
@@ -15,6 +19,9 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include "gas_scene.hpp"
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -157,6 +164,122 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
   return cut;
 }
 
+/// The gas bed both ways, with a cut through the bed (where cells hold both ranks' particles).
+void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm& world) {
+  const int rank = world.rank();
+  const test::GasBed c(layers);
+  DomainOptions opt;
+  if (world.size() == 2) opt.cuts = {0.0, cut, c.s.box.hi.y};
+  DomainSolver<test::GasDem, MpiComm> dom(world, c.mt, c.walls, c.s, c.coupling(), c.specs, opt);
+  const int interval = c.cs.interval;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double comm0 = dom.comm().comm_seconds();
+  int disagree = 0, unbalanced = 0;
+  double worst_balance = 0;
+  for (int k = 0; k < steps / interval; ++k) {
+    dom.run(static_cast<std::uint64_t>(interval));
+    // the ranks' replicas, bit for bit, after every coupling step (a collective call)
+    disagree += !dom.gas_replicas_agree();
+    // interphase momentum: the owned particles' fluid forces (the field they are kicked with)
+    // against the cells' reaction, each summed over the ranks
+    const auto& p = dom.local().particles();
+    const auto& ff = p.get<field::FluidForce>();
+    Vec3 f{}, react{};
+    for (std::size_t i = 0; i < dom.owned(); ++i) f += ff[i];
+    for (const Vec3& q : dom.local().coupling().reaction()) react += q;
+    std::vector<double> s{f.x, f.y, f.z, react.x, react.y, react.z};
+    world.sum_in_place(s);
+    const Vec3 F{s[0], s[1], s[2]}, R{s[3], s[4], s[5]};
+    const auto& rep = dom.local().coupling().last_report();
+    const double b = std::max({norm(F + R), norm(rep.particle_force - F), norm(rep.gas_reaction - R)}) / norm(F);
+    worst_balance = std::max(worst_balance, b);
+    unbalanced += !(b < 1e-13) || !(norm(rep.drag_on_particles - rep.drag_of_cells) < 1e-12 * norm(rep.drag_on_particles));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& cp = dom.local().coupling();
+  const double wall_max = world.max(wall), comm_share = world.max((dom.comm().comm_seconds() - comm0) / wall);
+  const double coupling_share = world.max(cp.total_seconds() / wall), gas_share = world.max(cp.total_gas_seconds() / wall);
+  const double bytes_per_exchange = double(cp.reduced_bytes()) / double(std::max<std::uint64_t>(1, cp.exchanges()));
+  const Totals t = dom.totals();
+  const auto g = dom.gather();
+  const auto ghosts = world.sum(static_cast<std::int64_t>(dom.ghosts()));
+  const auto migrated = world.sum(static_cast<std::int64_t>(dom.migrated()));
+  const Vec3 fluid_total = cp.last_report().particle_force;
+  if (rank == 0) {
+    Solver<test::GasDem> ref(c.mt, c.walls, c.s, c.coupling());
+    for (const auto& s : c.specs) ref.add_particle(s);
+    const auto r0 = std::chrono::steady_clock::now();
+    ref.run(static_cast<std::uint64_t>(steps / interval * interval));
+    const double ref_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    const auto& p = ref.particles();
+    double dx = 0, dv = 0;
+    bool all = g.size() == p.size();
+    for (std::size_t i = 0; all && i < p.size(); ++i) {
+      const auto& q = g[p.id[i]];
+      all = q.id == p.id[i];
+      dx = std::max(dx, norm(c.s.box.separation(q.x, p.x[i])));
+      dv = std::max(dv, norm(q.v - p.v[i]));
+    }
+    std::int64_t contacts = 0;
+    ref.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { contacts += j < p.size(); });
+    const Vec3 P = ref.momentum();
+    double mass = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    // the gas fields: pressure against the pressure drop across the mesh, velocities against the
+    // fastest face
+    const auto& ga = ref.gas();
+    const auto& gb = dom.local().gas();
+    double pmin = ga.pressure()[0], pmax = pmin, dp = 0, umax = 0, du = 0;
+    for (std::size_t k = 0; k < ga.pressure().size(); ++k) {
+      pmin = std::min(pmin, ga.pressure()[k]);
+      pmax = std::max(pmax, ga.pressure()[k]);
+      dp = std::max(dp, std::abs(ga.pressure()[k] - gb.pressure()[k]));
+    }
+    for (int a = 0; a < 2; ++a)
+      for (std::size_t k = 0; k < ga.face_velocity(a).size(); ++k) {
+        umax = std::max(umax, std::abs(ga.face_velocity(a)[k]));
+        du = std::max(du, std::abs(ga.face_velocity(a)[k] - gb.face_velocity(a)[k]));
+      }
+    const double fr = norm(ref.coupling().last_report().particle_force - fluid_total) /
+                      norm(ref.coupling().last_report().particle_force);
+    double weight = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) weight += p.mass[i] * 9.81;
+    std::printf("gas: ranks %d, %zu particles, %d steps (%llu exchanges) in %.3f s (serial %.3f s), comm share %.1f %%, "
+                "coupling share %.1f %% (gas solve %.1f %%), %.0f bytes reduced per exchange, ghosts %lld, "
+                "migrated %lld, fluid force %.3f of the weight\n",
+                world.size(), p.size(), steps, (unsigned long long)cp.exchanges(), wall_max, ref_wall, 100 * comm_share,
+                100 * coupling_share, 100 * gas_share, bytes_per_exchange, (long long)ghosts, (long long)migrated,
+                ref.coupling().last_report().particle_force.y / weight);
+    std::printf("  vs serial: particles %lld/%zu, contacts %lld/%lld, |dm|/m %.2e, |dP| %.2e kg m/s (|P| %.2e), "
+                "dKE/KE %.2e, max |dx| %.2e m, max |dv| %.2e m/s; max |dp| %.2e Pa (drop %.2e Pa), max |du| %.2e m/s "
+                "(max |u| %.2e), |dF|/|F| %.2e; momentum balance %.2e; replicas disagreed %d times\n",
+                (long long)t.particles, p.size(), (long long)t.contacts, (long long)contacts, rel(t.mass, mass),
+                norm(t.momentum - P), norm(P), rel(t.kinetic_energy, ref.kinetic_energy()), dx, dv, dp, pmax - pmin, du,
+                umax, fr, worst_balance, disagree);
+    check(all, "gas: every id gathered once", rank);
+    check(t.particles == static_cast<std::int64_t>(p.size()), "gas: particle count", rank);
+    check(rel(t.mass, mass) < 1e-14, "gas: mass", rank);
+    check(std::abs(t.contacts - contacts) <= std::max<std::int64_t>(1, contacts / 200), "gas: contact count", rank);
+    check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), "gas: momentum", rank);
+    check(rel(t.kinetic_energy, ref.kinetic_energy()) < 1e-7, "gas: kinetic energy", rank);
+    check(dx < tol_x, "gas: positions (max |dx| " + std::to_string(dx) + " m)", rank);
+    check(dp < 1e-8 * (pmax - pmin) && du < 1e-8 * umax, "gas: pressure and velocity fields as the serial run's", rank);
+    check(fr < 1e-8, "gas: the fluid force on the particles as the serial run's", rank);
+    check(ref.coupling().last_report().particle_force.y > 0.1 * weight, "gas: the drag carries a good part of the weight", rank);
+    check(cp.exchanges() == ref.coupling().exchanges(), "gas: exchange count", rank);
+    if (world.size() == 1)
+      check(dx == 0.0 && dv == 0.0 && dp == 0.0 && du == 0.0 && bytes_per_exchange == 0.0, "gas: np1 bit for bit", rank);
+    if (world.size() > 1) {
+      check(ghosts > 0, "gas: ghosts exist", rank);
+      check(migrated > 0, "gas: particles migrated", rank);
+      check(bytes_per_exchange > 0.0, "gas: deposits reduced", rank);
+    }
+  }
+  check(disagree == 0, "gas: the ranks' gas replicas bit-identical after every exchange", rank);
+  check(unbalanced == 0, "gas: interphase momentum balance over the ranks (worst " + std::to_string(worst_balance) + ")",
+        rank);
+}
+
 int bench(int layers, int per_side, int steps, const MpiComm& world) {
   const Scene c = bed(layers, per_side);
   DomainOptions opt;
@@ -195,6 +318,10 @@ int main(int argc, char** argv) {
       DomainOptions bal;  // the balancer keeps both ranks above the threading threshold
       bal.balance_every = 250;
       compare("omp bed", c, argc > 4 ? std::atoi(argv[4]) : 1000, bal, 1e-9, world);
+    } else if (argc >= 2 && std::string(argv[1]) == "--gas") {
+      // the gas bed alone: LAYERS STEPS CUT (the timing of the coupling's share)
+      compare_gas(argc > 2 ? std::atoi(argv[2]) : 12, argc > 3 ? std::atoi(argv[3]) : 3000,
+                  argc > 4 ? std::atof(argv[4]) : 0.04, 1e-9, world);
     } else if (argc >= 2 && std::string(argv[1]) == "--bench") {
       const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
       const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
@@ -211,6 +338,10 @@ int main(int argc, char** argv) {
       const double cut = compare("balance", bed(9), 4000, bal, 1e-9, world);
       if (world.size() > 1)
         check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
+      // round-off differences grow some 100-fold per 1000 steps (the bed's chaos, the gas solve's
+      // iterations): by 3000 steps (the bed settled, 150 exchanges) |dx| ~ 2e-11 m, the gas fields
+      // ~ 1e-10 of their range
+      compare_gas(12, 3000, 0.04, 1e-9, world);
     }
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());

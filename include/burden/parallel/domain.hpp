@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -81,15 +82,31 @@ class DomainSolver {
   /// the serial run's (the index in `particles`).
   DomainSolver(C comm, MaterialTable materials, Walls walls, Settings global, const std::vector<ParticleSpec>& particles,
                DomainOptions opt = {}, typename solver_type::law_type law = {})
-      : comm_(std::move(comm)), global_(global), opt_(std::move(opt)),
-        solver_(std::move(materials), std::move(walls), local_settings(global, particles), law) {
+    requires(!solver_type::has_gas)
+      : DomainSolver(std::move(comm), global, particles, std::move(opt), [&](const Settings& s) {
+          return solver_type(std::move(materials), std::move(walls), s, law);
+        }) {}
+  /// A scene with gas: every rank passes the same coupling (mesh, gas settings) and keeps a
+  /// replica of the gas; see set_up_gas().
+  DomainSolver(C comm, MaterialTable materials, Walls walls, Settings global, typename solver_type::coupling_type coupling,
+               const std::vector<ParticleSpec>& particles, DomainOptions opt = {},
+               typename solver_type::law_type law = {})
+    requires(solver_type::has_gas)
+      : DomainSolver(std::move(comm), global, particles, std::move(opt), [&](const Settings& s) {
+          return solver_type(std::move(materials), std::move(walls), s, std::move(coupling), law);
+        }) {}
+
+ private:
+  template <class Make>
+  DomainSolver(C comm, const Settings& global, const std::vector<ParticleSpec>& particles, DomainOptions opt, Make&& make)
+      : comm_(std::move(comm)), global_(global), opt_(std::move(opt)), solver_(make(local_settings(global, particles))) {
     const int me = comm_.rank(), n = comm_.size();
     const int ax = opt_.axis;
-    // the gas grid is not split and the thermal pair loop knows no ghosts yet (docs/scaling.md)
-    if (n > 1 && (solver_type::has_gas || solver_type::has_heat))
+    // the thermal pair loop knows no ghosts yet (docs/scaling.md)
+    if (n > 1 && solver_type::has_heat)
       throw ParameterError("ranks", "parameter 'ranks' = " + std::to_string(n) +
-                                        " is out of range for a model with gas or heat; allowed: [1, 1] "
-                                        "(only the DEM step runs across ranks so far)");
+                                        " is out of range for a model with heat; allowed: [1, 1] "
+                                        "(only the DEM step and the gas coupling run across ranks so far)");
     // every rank adds every particle in order (the ids are the serial run's), then drops the
     // others'; a particle outside this rank's local box is added at a point inside it instead
     const Box& lb = solver_.settings().box;
@@ -110,9 +127,13 @@ class DomainSolver {
       solver_.remove_if([&](std::size_t i) { return !mine[p.id[i]]; });
       build_ghosts();
     }
+    if constexpr (solver_type::has_gas)
+      if (n > 1) set_up_gas();
     solver_.prepare();
     if (n > 1) solver_.set_exchange([this](bool need) { return exchange(need); });
   }
+
+ public:
 
   DomainSolver(const DomainSolver&) = delete;  // the Solver's hook points at this object
   DomainSolver& operator=(const DomainSolver&) = delete;
@@ -143,6 +164,29 @@ class DomainSolver {
     return c;
   }
   double imbalance_now() const { return imbalance(owned_counts()); }
+
+  /// A checksum (FNV-1a) of this rank's gas replica: pressure, density, temperature, void
+  /// fraction and face velocities, bit for bit. Only with gas.
+  std::uint64_t gas_checksum() const requires(solver_type::has_gas) {
+    const auto& g = solver_.gas();
+    std::uint64_t h = 1469598103934665603ull;
+    auto add = [&h](const std::vector<double>& a) {
+      const auto* b = reinterpret_cast<const unsigned char*>(a.data());
+      for (std::size_t k = 0; k < a.size() * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ull;
+    };
+    add(g.pressure());
+    add(g.density());
+    add(g.temperature());
+    add(g.void_fraction());
+    for (int a = 0; a < solver_type::coupling_type::grid_type::dim; ++a) add(g.face_velocity(a));
+    return h;
+  }
+  /// Whether every rank's gas replica is the same, bit for bit (a collective call). The ranks
+  /// solve the same gas from the same reduced deposits; this is the guard that they still do.
+  bool gas_replicas_agree() const requires(solver_type::has_gas) {
+    const auto h = static_cast<std::int64_t>(gas_checksum() >> 2);  // 62 bits: -h never overflows
+    return comm_.max(h) == -comm_.max(-h);
+  }
 
   /// Totals over all ranks (every rank gets them).
   Totals totals() const {
@@ -189,6 +233,28 @@ class DomainSolver {
   }
 
  private:
+  // ---- the gas across ranks: the mesh replicated, the particles split ----
+
+  /// Each rank maps its owned particles only; their deposits are summed over ranks before the
+  /// gas step (packed: one reduction for the solid volume, one for beta, beta v_s and the heat
+  /// exchange), so every rank solves the same gas; forces go back to owned particles only (a
+  /// ghost's travels with its refresh). The coverage check first, agreed: a rank throwing alone
+  /// would leave the others waiting in the first exchange's reduction.
+  void set_up_gas() requires(solver_type::has_gas) {
+    solver_.set_reduce_cells(fluid::SplitRanks{[this](std::vector<double>& v) { comm_.sum_in_place(v); },
+                                               [this](double v) { return comm_.max(v); }});
+    std::exception_ptr mine;
+    try {
+      solver_.coupling().check(solver_.particles(), owned());
+    } catch (const ParameterError&) {
+      mine = std::current_exception();
+    }
+    if (comm_.max(static_cast<std::int64_t>(mine != nullptr)) == 0) return;
+    if (mine) std::rethrow_exception(mine);
+    throw ParameterError("gas grid", "parameter 'gas grid' does not cover the particles of another rank; allowed: a "
+                                     "mesh spanning every particle (or CouplingSettings::require_coverage = false)");
+  }
+
   /// The rank's Solver settings: a fixed skin (every rank the same), and along the cut axis a
   /// bounded box one ghost depth beyond the global one (ghosts and periodic images fit in it).
   Settings local_settings(const Settings& g, const std::vector<ParticleSpec>& particles) {
