@@ -23,9 +23,16 @@
 //   * periodic along the cut axis: the rank at each end sends its ghosts to the other end shifted
 //     by the box length; locally the axis is bounded (the ghosts are the images). Periodic axes
 //     across the cuts stay periodic in each rank's Solver, as in a serial run.
+// Gas (a model with a drag law): the mesh is replicated, the particles split. Each coupling step
+// maps only the rank's owned particles; the per-cell deposits (solid volume; beta, beta v_s and
+// with heat the exchange conductance and source) are summed over ranks, packed, so every rank
+// runs the same gas solve on the same inputs (MPI_Allreduce gives every rank the same bits;
+// gas_replicas_agree() checks it); forces go back to owned particles only, a ghost's travels with
+// its refresh; the coupling report is the whole domain's (fluid/coupling.hpp, SplitRanks).
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
-// Not yet here (docs/scaling.md): gas grid split, heat ghosts, checkpoints across rank counts,
-// adding or removing particles during a parallel run, OpenMP determinism across rank counts.
+// Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
+// pressure solve), heat ghosts, checkpoints across rank counts, adding or removing particles
+// during a parallel run, OpenMP determinism across rank counts.
 #pragma once
 #include <algorithm>
 #include <cmath>
