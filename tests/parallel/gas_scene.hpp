@@ -17,6 +17,12 @@ struct GasDem {
   using grid = fluid::Cartesian<2>;
 };
 
+/// The same with a convection law: still refused on more than one rank (the thermal engine's
+/// pair loop knows no ghosts yet).
+struct GasHeatDem : GasDem {
+  using heat = heat::Transfer<heat::NusseltThesis>;
+};
+
 struct GasBed {
   using solver_type = Solver<GasDem>;
   using coupling_type = solver_type::coupling_type;

@@ -342,6 +342,18 @@ int main(int argc, char** argv) {
       // iterations): by 3000 steps (the bed settled, 150 exchanges) |dx| ~ 2e-11 m, the gas fields
       // ~ 1e-10 of their range
       compare_gas(12, 3000, 0.04, 1e-9, world);
+      if (world.size() > 1) {  // gas with heat: refused, every rank alike (no rank left waiting)
+        const test::GasBed c(2);
+        using Hot = Solver<test::GasHeatDem>::coupling_type;
+        bool refused = false;
+        try {
+          const Hot hot(fluid::Cartesian<2>({8, 9}, c.s.box.lo, c.s.box.hi), c.gs, c.cs);
+          DomainSolver<test::GasHeatDem, MpiComm> d(world, c.mt, c.walls, c.s, hot, c.specs);
+        } catch (const ParameterError& e) {
+          refused = std::string(e.what()).find("'ranks'") != std::string::npos;
+        }
+        check(refused, "gas with heat: refused on more than one rank, naming 'ranks'", rank);
+      }
     }
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
