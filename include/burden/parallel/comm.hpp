@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // burden: the communication policy of a domain-decomposed run, and its serial default.
 // A Comm is what parallel/domain.hpp asks of the ranks: who am I, how many are we, sums and maxima
-// over all ranks, a byte-buffer exchange with two partners, a barrier. SerialComm is rank 0 of 1:
+// over all ranks, a byte-buffer exchange with two partners, a gather and a broadcast, a barrier. SerialComm is rank 0 of 1:
 // every reduction is the identity and it includes no MPI header (mpi_comm.hpp holds the MPI one).
 #pragma once
 #include <concepts>
@@ -25,6 +25,7 @@ concept Comm = requires(const C c, double d, std::int64_t i, std::vector<double>
   c.sum_in_place(vd);
   c.sendrecv(b, 0, r, 0);
   { c.gather(b) } -> std::same_as<std::vector<Buffer>>;
+  c.broadcast(r, 0);
   c.barrier();
   { c.comm_seconds() } -> std::convertible_to<double>;
 };
@@ -48,6 +49,8 @@ struct SerialComm {
   }
   /// Gather every rank's buffer on rank 0 (rank order); others get an empty list.
   std::vector<Buffer> gather(const Buffer& mine) const { return {mine}; }
+  /// Rank `root`'s buffer to every rank (in place): with one rank nothing moves.
+  void broadcast(Buffer&, int) const noexcept {}
   void barrier() const noexcept {}
   /// Wall-clock seconds spent communicating so far (none here).
   double comm_seconds() const noexcept { return 0.0; }

@@ -6,6 +6,7 @@
 #pragma once
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
@@ -83,6 +84,19 @@ class MpiComm {
     if (rank_ == 0)
       for (int r = 0; r < size_; ++r) out.emplace_back(all.begin() + displ[r], all.begin() + displ[r] + counts[r]);
     return out;
+  }
+
+  /// Rank `root`'s buffer to every rank: the size, then the bytes in pieces of at most 1 GiB (an
+  /// MPI count is an int; a whole checkpoint may be larger).
+  void broadcast(Buffer& b, int root) const {
+    const Timer t(seconds_);
+    std::uint64_t n = b.size();
+    check(MPI_Bcast(&n, 1, MPI_UINT64_T, root, comm_), "MPI_Bcast (size)");
+    b.resize(n);
+    constexpr std::uint64_t piece = std::uint64_t{1} << 30;
+    for (std::uint64_t at = 0; at < n; at += piece)
+      check(MPI_Bcast(b.data() + at, static_cast<int>(std::min(piece, n - at)), MPI_BYTE, root, comm_),
+            "MPI_Bcast (bytes)");
   }
 
   void barrier() const {
