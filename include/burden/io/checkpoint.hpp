@@ -366,16 +366,10 @@ class CheckpointReader {
     std::uint32_t crc;
   };
 
-  explicit CheckpointReader(std::string path) : path_(std::move(path)) {
-    {
-      std::ifstream f(path_, std::ios::binary | std::ios::ate);
-      if (!f) throw CheckpointError(path_, "file", std::string("cannot open: ") + std::strerror(errno));
-      const auto size = static_cast<std::size_t>(f.tellg());
-      f.seekg(0);
-      data_.resize(size);
-      if (!f.read(data_.data(), static_cast<std::streamsize>(size)))
-        throw CheckpointError(path_, "file", "cannot read its " + std::to_string(size) + " bytes");
-    }
+  explicit CheckpointReader(std::string path) : CheckpointReader(path, read_bytes(path)) {}
+  /// The file's bytes read elsewhere (parallel/: rank 0 reads, every rank verifies its copy);
+  /// `path` names them in messages.
+  CheckpointReader(std::string path, std::string bytes) : path_(std::move(path)), data_(std::move(bytes)) {
     constexpr std::size_t fixed = 24;
     if (data_.size() < fixed)
       fail("file", "truncated: " + std::to_string(data_.size()) + " bytes, the fixed header alone needs " +
@@ -417,6 +411,18 @@ class CheckpointReader {
       const std::uint32_t c = crc32(data_.data() + payload_ + e.offset, e.size);
       if (c != e.crc) fail(e.name, "corrupted: its CRC-32 is 0x" + hex(c) + ", the header says 0x" + hex(e.crc));
     }
+  }
+
+  /// Every byte of the file at `path`; throws CheckpointError (section "file") if it cannot be read.
+  static std::string read_bytes(const std::string& path) {
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    if (!f) throw CheckpointError(path, "file", std::string("cannot open: ") + std::strerror(errno));
+    const auto size = static_cast<std::size_t>(f.tellg());
+    f.seekg(0);
+    std::string data(size, '\0');
+    if (!f.read(data.data(), static_cast<std::streamsize>(size)))
+      throw CheckpointError(path, "file", "cannot read its " + std::to_string(size) + " bytes");
+    return data;
   }
 
   const std::string& path() const noexcept { return path_; }

@@ -118,6 +118,10 @@ class NeighborList {
   /// the skin from here (two such particles could otherwise meet unlisted).
   const std::vector<Vec3>& build_positions() const noexcept { return x_build_; }
 
+  /// The slots' ids at the last build: the keys of the lists' pairs (particles may have been
+  /// sorted, added or removed since).
+  const std::vector<std::uint64_t>& build_ids() const noexcept { return slot_id_; }
+
   /// Number of history entries carried over by the last build (for tests and diagnostics).
   std::size_t carried_over() const noexcept { return carried_; }
 
