@@ -309,6 +309,55 @@ class Solver {
   void carry_history(Pairs&& pairs, WallPairs&& wall_pairs) {
     lists_.carry(std::forward<Pairs>(pairs), std::forward<WallPairs>(wall_pairs));
   }
+  /// Checkpoints of a decomposed run (DomainSolver::save): this solver, a copy of a rank's,
+  /// becomes the whole domain, so that save() writes an ordinary serial checkpoint of it: the
+  /// scene `whole` (the global box), the particles `p` of every rank, their positions at the last
+  /// list build `x_build` and their pairs' histories (keyed by id pair, seen from the lower id);
+  /// the clock stays this one's. The lists are built again at `x_build` as a serial run last built
+  /// them (every pair the ranks listed, owned-owned or owned-ghost, is within the cutoff there),
+  /// so a serial restart rebuilds when an uninterrupted serial run would.
+  template <class Entries>
+  void assemble(const Settings& whole, particles_type p, const std::vector<Vec3>& x_build, Entries pairs,
+                Entries wall_pairs, const ContactStats& stats) {
+    const double dt = settings_.dt;  // auto_dt may have chosen it
+    settings_ = whole;
+    settings_.dt = dt;
+    p_ = std::move(p);
+    exchange_ = {};
+    ghost_begin_ = std::numeric_limits<std::size_t>::max();
+    good_.reset();
+    double rmax = 0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    grid_.build(settings_.box, x_build, std::max(2.0 * rmax + skin_, 1e-12));
+    lists_ = {};
+    lists_.carry(std::move(pairs), std::move(wall_pairs));
+    lists_.build(settings_.box, walls_, x_build, p_.radius, p_.inv_mass, p_.id, grid_, skin_);
+    stats_ = stats;
+    dirty_ = false;
+  }
+  /// Restarts of a decomposed run (DomainSolver::load): this rank's solver continues `whole`'s run
+  /// (a serial solver that read the checkpoint of the whole domain) under the rank's `settings`:
+  /// whole's clock (time, step, next id, skin, dt) and counters. The particles are the caller's
+  /// (with the checkpoint's forces for the first half kick); the lists start empty and are built
+  /// at the first step, which restores the histories carried in (carry_history).
+  void resume_from(const Solver& whole, const Settings& settings) {
+    settings_ = settings;
+    settings_.dt = whole.settings_.dt;
+    time_ = whole.time_;
+    step_ = whole.step_;
+    next_id_ = whole.next_id_;
+    skin_ = whole.skin_;
+    builds_since_sort_ = whole.builds_since_sort_;
+    stats_ = whole.stats_;
+    dt_report_ = whole.dt_report_;
+    prepared_ = whole.prepared_;
+    dirty_ = true;
+    lists_ = {};
+    good_.reset();
+    if (prepared_) build_pair_table();
+  }
+  /// Whether the lists and first forces exist (prepare() has run, or a prepared run was loaded).
+  bool prepared() const noexcept { return prepared_; }
 
   // ---- reading the state ----
 

@@ -30,9 +30,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "../io/checkpoint.hpp"
 #include "../solver.hpp"
 #include "comm.hpp"
 #include "decomposition.hpp"
@@ -188,15 +192,273 @@ class DomainSolver {
     return out;
   }
 
+  // ---- checkpoints (io/checkpoint.hpp; docs/scaling.md, "Checkpoints across rank counts") ----
+
+  /// Write the whole domain to `path` as the ordinary serial checkpoint a Solver<Model> of the
+  /// whole scene would write: every rank's owned particles gathered on rank 0 in id order, their
+  /// pairs' histories keyed by id pair (an owned-ghost pair's from the rank owning its lower id),
+  /// the lists built again at the positions of their last build, time, step and next id. A plain
+  /// Solver, or a DomainSolver on any number of ranks, restarts from it. Only rank 0 writes,
+  /// atomically, with `extra`'s sections; the others wait for its status. Collective: every rank
+  /// returns the file's size in bytes, or throws if the write failed on any rank.
+  std::size_t save(const std::string& path, const std::function<void(io::CheckpointWriter&)>& extra = {},
+                   const io::WriteHook& hook = {}) const {
+    std::exception_ptr e;
+    std::size_t bytes = 0;
+    if (comm_.size() == 1) {  // the plain Solver's checkpoint, byte for byte
+      try {
+        bytes = io::save_checkpoint(path, solver_, extra, hook);
+      } catch (...) {
+        e = std::current_exception();
+      }
+      agree(e, path);
+      return bytes;
+    }
+    const auto& p = solver_.particles();
+    const auto& lists = solver_.neighbors();
+    const std::size_t no = owned();
+    ContactStats st = solver_.contact_stats();  // the diagnostics a serial run's section holds
+    st.contacts = static_cast<std::size_t>(totals().contacts);
+    st.wall_contacts = static_cast<std::size_t>(comm_.sum(static_cast<std::int64_t>(st.wall_contacts)));
+    st.max_overlap_ratio = comm_.max(st.max_overlap_ratio);
+    // this rank's part: its particle records, each with its position at the last list build, then
+    // the histories of its pairs
+    const auto& xb = lists.build_positions();
+    const bool built = xb.size() == p.size();
+    Buffer mine;
+    Writer w(mine);
+    w.put(static_cast<std::uint64_t>(no));
+    for (std::size_t i = 0; i < no; ++i) {
+      p.for_each_array([&](const auto& a) { w.put(a[i]); });
+      w.put(built ? xb[i] : p.x[i]);
+    }
+    std::vector<Entry> pairs, walls;
+    histories_of(lists, lists.build_ids(), [no](std::size_t i) { return i < no; }, pairs, walls);
+    std::vector<std::uint64_t> ids(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(no));
+    std::sort(ids.begin(), ids.end());
+    // an owned-ghost pair is listed on both ranks (equal to round-off): one copy
+    std::erase_if(pairs, [&](const Entry& x) { return !std::binary_search(ids.begin(), ids.end(), x.first.first); });
+    pack_entries(pairs, mine);
+    pack_entries(walls, mine);
+    const std::vector<Buffer> parts = comm_.gather(mine);
+    if (comm_.rank() == 0) {
+      try {
+        particles_type all;
+        std::vector<Vec3> x_build;
+        pairs.clear();
+        walls.clear();
+        for (const Buffer& b : parts) {
+          Reader r(b);
+          const auto m = r.template get<std::uint64_t>();
+          for (std::uint64_t k = 0; k < m; ++k) {
+            unpack_particle(all, r);
+            x_build.push_back(r.template get<Vec3>());
+          }
+          unpack_entries(r, pairs);
+          unpack_entries(r, walls);
+        }
+        std::vector<std::uint32_t> order(all.size());
+        for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+        all.permute(order);
+        std::vector<Vec3> xs(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) xs[k] = x_build[order[k]];
+        solver_type whole = solver_;  // the scene, law and clock; the rest is replaced
+        whole.assemble(global_, std::move(all), xs, std::move(pairs), std::move(walls), st);
+        bytes = io::save_checkpoint(path, whole, extra, hook);
+      } catch (...) {
+        e = std::current_exception();
+      }
+    }
+    agree(e, path);
+    return static_cast<std::size_t>(comm_.max(static_cast<std::int64_t>(bytes)));
+  }
+
+  /// Restart from a checkpoint of the whole domain, written by save() on any number of ranks or by
+  /// a serial Solver<Model> of the same scene. Rank 0 reads the file and broadcasts it; every rank
+  /// verifies its copy and reads it as a serial Solver of the whole scene would (the same
+  /// refusals: another model, version or scene throws CheckpointError naming the section), then
+  /// keeps the particles its slab owns and the histories of the pairs within a ghost depth of it.
+  /// The slabs are cut as this DomainSolver's options say (DomainOptions::cuts, or equal slabs),
+  /// not as the writer's were: a file of the whole domain knows no ranks. The ghosts and lists are
+  /// built at the first step (the writer's last build positions serve a serial reader only).
+  /// `extra` reads the program's own sections. Collective: a failure on any rank throws on every
+  /// rank; this solver changes only once the whole file has been read.
+  void load(const std::string& path, const std::function<void(const io::CheckpointReader&)>& extra = {}) {
+    Buffer bytes;
+    std::exception_ptr e;
+    if (comm_.rank() == 0) {
+      try {
+        const std::string b = io::CheckpointReader::read_bytes(path);
+        bytes.assign(b.begin(), b.end());
+      } catch (...) {
+        e = std::current_exception();
+      }
+    }
+    agree(e, path);
+    comm_.broadcast(bytes, 0);
+    std::optional<io::CheckpointReader> r;
+    Share sh;
+    try {  // no communication in here: a rank that throws must not leave the others waiting
+      r.emplace(path, std::string(bytes.begin(), bytes.end()));
+      Buffer().swap(bytes);
+      r->require_composition(solver_type::checkpoint_composition());
+      if (comm_.size() == 1) solver_.load(*r);
+      else sh = read_share(*r);
+    } catch (...) {
+      e = std::current_exception();
+    }
+    agree(e, path);
+    try {
+      if (comm_.size() > 1) take_share(std::move(sh));
+      if (extra) extra(*r);
+    } catch (...) {
+      e = std::current_exception();
+    }
+    agree(e, path);
+  }
+
  private:
+  /// Every rank learns of a failure on any (a throw on rank 0 alone must not leave the others
+  /// waiting in the next collective call): a failing rank rethrows its own exception, the others
+  /// throw CheckpointError with the lowest failing rank's section and message. Collective.
+  void agree(const std::exception_ptr& e, const std::string& path) const {
+    const int n = comm_.size(), me = comm_.rank();
+    const int first = n - static_cast<int>(comm_.max(static_cast<std::int64_t>(e ? n - me : 0)));
+    if (first == n) return;
+    Buffer msg;
+    if (me == first) {
+      std::string section, text;
+      try {
+        std::rethrow_exception(e);
+      } catch (const CheckpointError& x) {
+        section = x.section();
+        text = x.what();
+        const std::string head = "checkpoint '" + x.path() + "'" + (section.empty() ? "" : ", section '" + section + "'") + ": ";
+        if (text.compare(0, head.size(), head) == 0) text.erase(0, head.size());
+      } catch (const std::exception& x) {
+        text = x.what();
+      } catch (...) {
+        text = "an exception of unknown type";
+      }
+      const std::string m = section + '\n' + text;
+      msg.assign(m.begin(), m.end());
+    }
+    comm_.broadcast(msg, first);
+    if (e) std::rethrow_exception(e);
+    const std::string m(msg.begin(), msg.end());
+    const auto cut = m.find('\n');
+    throw CheckpointError(path, m.substr(0, cut), m.substr(cut + 1) + " (on rank " + std::to_string(first) + ")");
+  }
+
+  /// A serial Solver of the whole scene (the global box), as a serial restart would build it.
+  solver_type whole_scene() const {
+    if constexpr (solver_type::has_gas)
+      return solver_type(solver_.materials(), solver_.walls(), global_, solver_.coupling(), solver_.law());
+    else
+      return solver_type(solver_.materials(), solver_.walls(), global_, solver_.law());
+  }
+
+  /// Distance along the cut axis from coordinate c (wrapped) to this rank's slab (0 inside).
+  double slab_distance(double c) const {
+    const int me = comm_.rank();
+    auto d = [&](double y) { return std::max({slabs_.lo(me) - y, y - slabs_.hi(me), 0.0}); };
+    if (!periodic()) return d(c);
+    const double L = global_.box.length(opt_.axis);
+    return std::min({d(c), d(c - L), d(c + L)});
+  }
+
+  /// What load() keeps of a checkpoint on more than one rank, read before anything changes.
+  struct Share {
+    std::optional<solver_type> whole;  ///< the file read as a serial solver of the whole scene
+    Settings settings;                 ///< this rank's Solver settings for the file's ghost depth
+    Slabs slabs;
+    double depth = 0;
+    Buffer owned;  ///< the particle records this slab owns
+    std::uint64_t count = 0;
+    std::vector<Entry> pairs, walls;
+  };
+
+  /// The checkpoint read whole, then this rank's share picked: the particles its slab owns, and
+  /// the histories of every pair with a particle within a ghost depth and a skin of the slab (its
+  /// ghosts-to-be, and whatever the first step's drift carries across a cut).
+  Share read_share(const io::CheckpointReader& r) {
+    Share sh;
+    sh.whole.emplace(whole_scene());
+    solver_type& whole = *sh.whole;
+    whole.load(r);
+    auto& wp = whole.particles();
+    double rmax = 0;
+    for (double x : wp.radius) rmax = std::max(rmax, x);
+    Settings g = global_;
+    if (whole.prepared()) g.skin = whole.skin();  // the writer's skin: the same ghost depth
+    const Slabs slabs = slabs_;
+    const double depth = depth_;
+    try {
+      sh.settings = local_settings(g, rmax);  // the slabs must fit this file's ghost depth
+    } catch (...) {
+      slabs_ = slabs;
+      depth_ = depth;
+      throw;
+    }
+    sh.slabs = slabs_;
+    sh.depth = depth_;
+    const double margin = depth_ + sh.settings.skin;
+    const int me = comm_.rank(), ax = opt_.axis;
+    std::vector<std::uint64_t> near;
+    for (std::size_t i = 0; i < wp.size(); ++i) {
+      const double c = global_.box.wrap(wp.x[i])[ax];
+      if (slabs_.owner(c) == me) {
+        pack_particle(wp, i, sh.owned);
+        ++sh.count;
+      }
+      if (slab_distance(c) <= margin) near.push_back(wp.id[i]);
+    }
+    slabs_ = slabs;  // nothing changes before take_share()
+    depth_ = depth;
+    std::sort(near.begin(), near.end());
+    const auto& wl = whole.neighbors();
+    const auto& ids = wl.build_ids();
+    histories_of(wl, ids, [&](std::size_t k) { return std::binary_search(near.begin(), near.end(), ids[k]); },
+                 sh.pairs, sh.walls);
+    return sh;
+  }
+
+  /// This rank's solver takes its share and continues the file's run; its ghosts and lists are
+  /// built at the first step (from a file written before the first step: now, collectively).
+  void take_share(Share sh) {
+    slabs_ = sh.slabs;
+    depth_ = sh.depth;
+    auto& p = solver_.particles();
+    truncate(p, 0);
+    Reader rd(sh.owned);
+    for (std::uint64_t k = 0; k < sh.count; ++k) {
+      const std::size_t i = unpack_particle(p, rd);
+      if (periodic()) p.x[i] = global_.box.wrap(p.x[i]);
+    }
+    solver_.resume_from(*sh.whole, sh.settings);
+    sh.whole.reset();
+    solver_.set_ghost_begin(p.size());
+    for (auto& s : send_) s.clear();
+    ghost_from_[0] = ghost_from_[1] = p.size();
+    steps_ = last_balance_ = 0;
+    if (!sh.pairs.empty() || !sh.walls.empty()) solver_.carry_history(std::move(sh.pairs), std::move(sh.walls));
+    if (!solver_.prepared()) {
+      build_ghosts();
+      solver_.prepare();
+    }
+  }
+
   /// The rank's Solver settings: a fixed skin (every rank the same), and along the cut axis a
   /// bounded box one ghost depth beyond the global one (ghosts and periodic images fit in it).
   Settings local_settings(const Settings& g, const std::vector<ParticleSpec>& particles) {
-    opt_.validate();
-    g.validate();
     double rmax = 0;
     for (const auto& s : particles) rmax = std::max(rmax, s.radius);
-    rmax = comm_.max(rmax);
+    return local_settings(g, comm_.max(rmax));
+  }
+  Settings local_settings(const Settings& g, double rmax) {
+    opt_.validate();
+    g.validate();
     Settings s = g;
     s.skin = g.skin < 0.0 ? (rmax > 0 ? 0.2 * rmax : 1e-3) : g.skin;  // the Solver's own rule
     depth_ = 2.0 * rmax + s.skin;
