@@ -7,7 +7,12 @@
 //                through the cut, ghosts both ways);
 //   2. periodic: a granular gas in a box periodic along y too (migration and ghosts across the
 //                periodic ends of the slabs), no gravity;
-//   3. balance:  the bed with the balancer on: the cut must follow the bed down.
+//   3. balance:  the bed with the balancer on: the cut must follow the bed down;
+//   4. restarts: checkpoints across rank counts (issue 7): the bed and the periodic gas saved
+//                after n steps and continued m more, against restarts on this rank count, in a
+//                serial Solver from the DomainSolver's file, and in a DomainSolver from a serial
+//                Solver's file (bit for bit on one rank, to round-off on two); files missing,
+//                corrupted or of another scene refused on every rank without a hang.
 // `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
 // communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
 // pair loop inside each rank (built with burden::openmp).
@@ -15,9 +20,12 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -157,6 +165,191 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
   return cut;
 }
 
+// ---------------------------------------------------------------- checkpoints across rank counts
+
+/// A run's state for the restart comparisons: every particle (sorted by id) and the totals.
+struct State {
+  std::vector<GatheredParticle> g;  // rank 0 only
+  Totals t;
+};
+
+State state_of(const DomainSolver<Dem, MpiComm>& d) { return {d.gather(), d.totals()}; }
+
+State state_of(const Solver<Dem>& s) {
+  const auto& p = s.particles();
+  State st;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    st.g.push_back({p.id[i], s.settings().box.wrap(p.x[i]), p.v[i], p.w[i]});
+    if (p.inv_mass[i] == 0.0) continue;
+    st.t.mass += p.mass[i];
+  }
+  std::sort(st.g.begin(), st.g.end(), [](auto& a, auto& b) { return a.id < b.id; });
+  st.t.particles = static_cast<std::int64_t>(p.size());
+  s.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { st.t.contacts += j < p.size(); });
+  st.t.momentum = s.momentum();
+  st.t.kinetic_energy = s.kinetic_energy();
+  return st;
+}
+
+/// Compare a restarted run with the uninterrupted one on rank 0: every particle's position,
+/// velocity and spin within tol (0: bit for bit), the totals to round-off. Prints the differences.
+void compare_restart(const std::string& what, const State& a, const State& ref, const Box& box, double tol, int rank) {
+  if (rank != 0) return;
+  bool all = a.g.size() == ref.g.size();
+  double dx = 0, dv = 0, dw = 0;
+  for (std::size_t k = 0; all && k < a.g.size(); ++k) {
+    all = a.g[k].id == ref.g[k].id;
+    dx = std::max(dx, norm(box.separation(a.g[k].x, ref.g[k].x)));
+    dv = std::max(dv, norm(a.g[k].v - ref.g[k].v));
+    dw = std::max(dw, norm(a.g[k].w - ref.g[k].w));
+  }
+  const double dm = rel(a.t.mass, ref.t.mass), dP = norm(a.t.momentum - ref.t.momentum);
+  const double dE = rel(a.t.kinetic_energy, ref.t.kinetic_energy);
+  std::printf("  %s: max |dx| %.2e m, |dv| %.2e m/s, |dw| %.2e rad/s; |dm|/m %.1e, |dP| %.1e kg m/s, dKE/KE %.1e, "
+              "contacts %lld/%lld\n",
+              what.c_str(), dx, dv, dw, dm, dP, dE, (long long)a.t.contacts, (long long)ref.t.contacts);
+  check(all, what + ": the same ids", rank);
+  check(a.t.particles == ref.t.particles, what + ": particle count", rank);
+  if (tol == 0.0) {
+    check(dx == 0 && dv == 0 && dw == 0 && dE == 0 && dP == 0 && a.t.contacts == ref.t.contacts, what + ": bit for bit",
+          rank);
+    return;
+  }
+  char lim[96];
+  std::snprintf(lim, sizeof lim, " (|dx| < %.0e m, |dv| < %.0e m/s, |dw| < %.0e rad/s)", tol, 1e3 * tol, 1e5 * tol);
+  check(dx < tol && dv < 1e3 * tol && dw < 1e5 * tol, what + ": positions, velocities, spins" + lim, rank);
+  check(dm < 1e-14, what + ": mass", rank);
+  check(dP <= 1e-9 * std::max(1.0, norm(ref.t.momentum)), what + ": momentum", rank);
+  check(dE < 1e-7, what + ": kinetic energy", rank);
+  check(std::abs(a.t.contacts - ref.t.contacts) <= std::max<std::int64_t>(1, ref.t.contacts / 200), what + ": contact count",
+        rank);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Issue 7's restarts: run n steps, save, run m more (the reference); restart from the file on
+/// this rank count and run m; restart a serial Solver (rank 0) from the same file; and a file a
+/// serial Solver wrote restarts a DomainSolver here. On one rank every restart is bit for bit.
+void restarts(const char* name, const Scene& c, int n, int m, const DomainOptions& opt, const MpiComm& world) {
+  const int rank = world.rank(), np = world.size();
+  const std::string file = std::string("mpi_ck_") + name + "_np" + std::to_string(np) + ".bin";
+  const std::string serial_file = std::string("mpi_ck_") + name + "_serial_np" + std::to_string(np) + ".bin";
+  const double tol = np == 1 ? 0.0 : 1e-9;
+  State ref;
+  {
+    DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+    dom.run(static_cast<std::uint64_t>(n));
+    auto t0 = std::chrono::steady_clock::now();
+    const std::size_t bytes = dom.save(file);
+    const double write_s = world.max(seconds_since(t0));
+    const auto builds0 = dom.local().neighbors().builds();
+    dom.run(static_cast<std::uint64_t>(m));
+    const auto ref_builds = dom.local().neighbors().builds() - builds0;
+    ref = state_of(dom);
+    // the same rank count
+    DomainSolver<Dem, MpiComm> again(world, c.mt, c.walls, c.s, {}, opt);
+    t0 = std::chrono::steady_clock::now();
+    again.load(file);
+    const double read_s = world.max(seconds_since(t0));
+    check(again.local().step_count() == static_cast<std::uint64_t>(n) && again.totals().particles == ref.t.particles,
+          std::string(name) + ": the restart holds step n and every particle", rank);
+    if (rank == 0)
+      std::printf("%s restarts: ranks %d, %zu particles, %d + %d steps; checkpoint %zu bytes, write %.1f ms, read %.1f ms\n",
+                  name, np, c.specs.size(), n, m, bytes, 1e3 * write_s, 1e3 * read_s);
+    const auto again_builds0 = again.local().neighbors().builds();
+    again.run(static_cast<std::uint64_t>(m));
+    // the restart rebuilds its lists at its first step, the reference when its own skin said so
+    if (rank == 0)
+      std::printf("  list builds in the last %d steps: uninterrupted %llu, restarted %llu\n", m,
+                  (unsigned long long)ref_builds, (unsigned long long)(again.local().neighbors().builds() - again_builds0));
+    compare_restart(std::to_string(np) + " ranks -> " + std::to_string(np), state_of(again), ref, c.s.box, tol, rank);
+  }
+  // the DomainSolver's file is a serial checkpoint: a plain Solver continues it
+  if (rank == 0) {
+    Solver<Dem> s(c.mt, c.walls, c.s);
+    io::load_checkpoint(file, s);
+    s.run(static_cast<std::uint64_t>(m));
+    compare_restart(std::to_string(np) + " ranks -> serial Solver", state_of(s), ref, c.s.box, tol, rank);
+  }
+  // a serial Solver's file restarts a DomainSolver on this rank count
+  State sref;
+  if (rank == 0) {
+    Solver<Dem> s(c.mt, c.walls, c.s);
+    for (const auto& sp : c.specs) s.add_particle(sp);
+    s.run(static_cast<std::uint64_t>(n));
+    io::save_checkpoint(serial_file, s);
+    s.run(static_cast<std::uint64_t>(m));
+    sref = state_of(s);
+  }
+  {
+    DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, {}, opt);
+    dom.load(serial_file);  // rank 0 wrote it above; load() waits for rank 0's read
+    dom.run(static_cast<std::uint64_t>(m));
+    compare_restart("serial Solver -> " + std::to_string(np) + " ranks", state_of(dom), sref, c.s.box, tol, rank);
+  }
+  if (rank == 0) {
+    // both files hold step n of the same run: the same sections, of the same sizes (the lists the
+    // ranks assembled list as many pairs and wall pairs as the serial run's)
+    const io::CheckpointReader a(file), b(serial_file);
+    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size();
+    for (std::size_t k = 0; same && k < a.sections().size(); ++k)
+      same = a.sections()[k].name == b.sections()[k].name && a.sections()[k].size == b.sections()[k].size;
+    check(same, std::string(name) + ": the DomainSolver's file has the serial Solver's sections and sizes", rank);
+    std::remove(file.c_str());
+    std::remove(serial_file.c_str());
+  }
+}
+
+/// Files that must be refused on every rank, and no rank left waiting: one missing (only rank 0
+/// reads it), one corrupted, one of another scene; a write into a missing folder fails everywhere.
+void refusals(const Scene& c, const DomainOptions& opt, const MpiComm& world) {
+  const int rank = world.rank(), np = world.size();
+  const std::string good = "mpi_ck_refuse_np" + std::to_string(np) + ".bin";
+  const std::string bad = "mpi_ck_refuse_np" + std::to_string(np) + "_corrupt.bin";
+  DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+  dom.run(200);
+  dom.save(good);
+  if (rank == 0) {  // one payload byte flipped near the end (the last section's CRC no longer matches)
+    std::ifstream in(good, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    b[b.size() - 9] ^= 0x20;
+    std::ofstream(bad, std::ios::binary) << b;
+  }
+  const Totals before = dom.totals();
+  auto refused = [&](const std::string& what, auto&& fn, const std::string& section) {
+    std::string msg;
+    bool thrown = false;
+    try {
+      fn();
+    } catch (const CheckpointError& e) {
+      thrown = e.section() == section;
+      msg = e.what();
+    }
+    const bool everywhere = world.max(static_cast<std::int64_t>(!thrown)) == 0;
+    if (rank == 0) std::printf("  refused (%s): %s\n", what.c_str(), msg.c_str());
+    if (rank == 1) std::printf("  refused on rank 1 (%s): %s\n", what.c_str(), msg.c_str());
+    check(everywhere, "refusal: " + what + " throws CheckpointError, section '" + section + "', on every rank", rank);
+  };
+  refused("missing file", [&] { dom.load("mpi_ck_no_such_file.bin"); }, "file");
+  refused("corrupted file", [&] { dom.load(bad); }, "contacts");
+  Scene other = c;
+  other.s.dt *= 0.5;
+  DomainSolver<Dem, MpiComm> wrong(world, other.mt, other.walls, other.s, {}, opt);
+  refused("another scene (dt)", [&] { wrong.load(good); }, "scene");
+  refused("a folder that does not exist", [&] { dom.save("no_such_folder/ck.bin"); }, "file");
+  const Totals after = dom.totals();
+  check(after.particles == before.particles && after.kinetic_energy == before.kinetic_energy &&
+            after.contacts == before.contacts,
+        "refusal: a refused load leaves the solver as it was", rank);
+  dom.run(10);  // and it still steps, every rank in step
+  if (rank == 0) {
+    std::remove(good.c_str());
+    std::remove(bad.c_str());
+  }
+}
+
 int bench(int layers, int per_side, int steps, const MpiComm& world) {
   const Scene c = bed(layers, per_side);
   DomainOptions opt;
@@ -211,6 +404,9 @@ int main(int argc, char** argv) {
       const double cut = compare("balance", bed(9), 4000, bal, 1e-9, world);
       if (world.size() > 1)
         check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
+      restarts("bed", bed(9), 2000, 2000, low, world);
+      restarts("periodic", periodic_gas(), 1500, 1500, {}, world);
+      refusals(bed(9), low, world);
     }
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
