@@ -24,8 +24,12 @@
 //     by the box length; locally the axis is bounded (the ghosts are the images). Periodic axes
 //     across the cuts stay periodic in each rank's Solver, as in a serial run.
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
-// Not yet here (docs/scaling.md): gas grid split, heat ghosts, checkpoints across rank counts,
-// adding or removing particles during a parallel run, OpenMP determinism across rank counts.
+// Checkpoints: save() writes the serial checkpoint of the whole domain (gathered on rank 0 in id
+// order, histories keyed by id pair), which load() restarts on any rank count, as does a serial
+// Solver; the slabs are the loading options', and the lists are rebuilt at the first step.
+// Not yet here (docs/scaling.md): gas grid split, heat ghosts, gas and heat in checkpoints of
+// more than one rank, adding or removing particles during a parallel run, OpenMP determinism
+// across rank counts.
 #pragma once
 #include <algorithm>
 #include <cmath>
