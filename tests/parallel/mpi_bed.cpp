@@ -12,7 +12,8 @@
 //                after n steps and continued m more, against restarts on this rank count, in a
 //                serial Solver from the DomainSolver's file, and in a DomainSolver from a serial
 //                Solver's file (bit for bit on one rank, to round-off on two); files missing,
-//                corrupted or of another scene refused on every rank without a hang.
+//                corrupted or of another scene refused on every rank without a hang; with the
+//                balancer on, the restart cuts as its own options say.
 // `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
 // communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
 // pair loop inside each rank (built with burden::openmp).
@@ -244,6 +245,7 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
     auto t0 = std::chrono::steady_clock::now();
     const std::size_t bytes = dom.save(file);
     const double write_s = world.max(seconds_since(t0));
+    const double cut_saved = np > 1 ? dom.slabs().cut[1] : NAN;
     const auto builds0 = dom.local().neighbors().builds();
     dom.run(static_cast<std::uint64_t>(m));
     const auto ref_builds = dom.local().neighbors().builds() - builds0;
@@ -258,6 +260,9 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
     if (rank == 0)
       std::printf("%s restarts: ranks %d, %zu particles, %d + %d steps; checkpoint %zu bytes, write %.1f ms, read %.1f ms\n",
                   name, np, c.specs.size(), n, m, bytes, 1e3 * write_s, 1e3 * read_s);
+    if (rank == 0 && np > 1)
+      std::printf("  cut[1]: the writer's at the save %.4f m, the restart's %.4f m (its own options)\n", cut_saved,
+                  again.slabs().cut[1]);
     const auto again_builds0 = again.local().neighbors().builds();
     again.run(static_cast<std::uint64_t>(m));
     // the restart rebuilds its lists at its first step, the reference when its own skin said so
@@ -406,6 +411,8 @@ int main(int argc, char** argv) {
         check(cut < 0.1, "balance: the cut follows the bed down (cut[1] " + std::to_string(cut) + ")", rank);
       restarts("bed", bed(9), 2000, 2000, low, world);
       restarts("periodic", periodic_gas(), 1500, 1500, {}, world);
+      // the writer's cut had followed the bed down; the restart starts from equal slabs again
+      restarts("balance", bed(9), 1000, 1000, bal, world);
       refusals(bed(9), low, world);
     }
   } catch (const std::exception& e) {
