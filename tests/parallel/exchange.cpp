@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
 // parallel/comm.hpp and exchange.hpp without MPI: the serial policy, particle records with policy
 // fields, history records keyed by id pair, the neighbour list's carried-in histories, and a
-// DomainSolver over SerialComm being the plain Solver bit for bit.
+// DomainSolver over SerialComm being the plain Solver bit for bit (its checkpoints too).
 #include <catch2/catch.hpp>
 
 #include <burden/burden.hpp>
 #include <burden/parallel/domain.hpp>
 
 #include <cstring>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 using namespace burden;
@@ -177,6 +179,54 @@ TEST_CASE("domain solver over SerialComm is the plain Solver, bit for bit") {
   std::size_t same = 0;
   for (std::size_t i = 0; i < p.size(); ++i) same += g[p.id[i]].x == ref.settings().box.wrap(p.x[i]);
   CHECK(same == p.size());
+}
+
+struct Warm {  // heat on one rank: the plain Solver checkpoints the engine's state too
+  using contact = contact::ThesisLaw;
+  using heat = heat::Transfer<heat::StaticConduction>;
+};
+
+TEMPLATE_TEST_CASE("domain solver over SerialComm: its checkpoint is the plain Solver's, a restart bit for bit", "", Dem,
+                   Warm) {
+  Bed bed;
+  for (std::size_t k = 0; k < bed.specs.size(); ++k) bed.specs[k].temperature = 300.0 + 2.0 * static_cast<double>(k % 50);
+  const std::string a = "domain_ck_serial_a.bin", b = "domain_ck_serial_b.bin";
+  Solver<TestType> ref(bed.mt, bed.walls, bed.s);
+  for (const auto& s : bed.specs) ref.add_particle(s);
+  DomainSolver<TestType> dom(SerialComm{}, bed.mt, bed.walls, bed.s, bed.specs);
+  ref.run(400);
+  dom.run(400);
+  io::save_checkpoint(a, ref);
+  const std::size_t written = dom.save(b);
+  CHECK(written == std::filesystem::file_size(b));
+  auto bytes = [](const std::string& f) { return io::CheckpointReader::read_bytes(f); };
+  CHECK(bytes(a) == bytes(b));  // byte for byte
+  dom.run(300);
+  DomainSolver<TestType> again(SerialComm{}, bed.mt, bed.walls, bed.s, {});
+  again.load(b);
+  again.run(300);
+  const auto g = dom.gather(), h = again.gather();
+  REQUIRE(g.size() == h.size());
+  std::size_t same = 0;
+  for (std::size_t k = 0; k < g.size(); ++k) same += g[k].id == h[k].id && g[k].x == h[k].x && g[k].v == h[k].v && g[k].w == h[k].w;
+  CHECK(same == g.size());
+  CHECK(again.totals().kinetic_energy == dom.totals().kinetic_energy);
+  if constexpr (Solver<TestType>::has_heat)
+    CHECK(again.local().particles().template get<field::Temperature>() ==
+          dom.local().particles().template get<field::Temperature>());
+  // another scene is refused naming the section, and leaves the solver as it was
+  Settings other = bed.s;
+  other.box.hi.y = 0.3;
+  DomainSolver<TestType> wrong(SerialComm{}, bed.mt, bed.walls, other, {});
+  try {
+    wrong.load(b);
+    FAIL("a checkpoint of another box was loaded");
+  } catch (const CheckpointError& e) {
+    CHECK(e.section() == "scene");
+  }
+  CHECK(wrong.totals().particles == 0);
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
 }
 
 TEST_CASE("domain solver: a bad decomposition is refused naming the parameter") {
