@@ -13,7 +13,8 @@
 //                serial Solver from the DomainSolver's file, and in a DomainSolver from a serial
 //                Solver's file (bit for bit on one rank, to round-off on two); files missing,
 //                corrupted or of another scene refused on every rank without a hang; with the
-//                balancer on, the restart cuts as its own options say.
+//                balancer on, the restart cuts as its own options say; two spheres in sticking
+//                contact crossing the cut at the restart's first step keep their history.
 // `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
 // communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
 // pair loop inside each rank (built with burden::openmp).
@@ -91,6 +92,23 @@ Scene periodic_gas() {
       for (int b = 0; b < 6; ++b)
         c.specs.push_back({{0.007 + 0.0133 * a, 0.01 + 0.02 * l, 0.007 + 0.0133 * b}, 0.004 + 0.001 * rng.uniform(0, 1), 0,
                            {rng.normal(), 1.0 + rng.normal(), rng.normal()}});
+  return c;
+}
+
+/// Two spheres side by side in contact (one spinning: sliding and rolling histories), moving up
+/// together so that they cross y = 6 cm between steps 20 and 21, before any rebuild: a restart
+/// from step 20 migrates them at its first step, and the rank they go to must already hold their
+/// pair's history (load keeps the histories within a ghost depth of each slab, not only its own).
+Scene crossing() {
+  Scene c;
+  c.mt.add(stone());
+  c.s.box.lo = {0, 0, 0};
+  c.s.box.hi = {0.08, 0.12, 0.08};
+  c.s.gravity = {0, 0, 0};
+  c.s.dt = 4e-5;
+  const double r = 0.005, y0 = 0.06 - 1e-5 - 20 * 0.5 * c.s.dt;
+  c.specs.push_back({{0.03, y0, 0.04}, r, 0, {0, 0.5, 0}, {0, 0, 0.5}});  // slow: the spring sticks
+  c.specs.push_back({{0.03 + 2 * r - 2e-5, y0, 0.04}, r, 0, {0, 0.5, 0}, {0, 0, 0}});
   return c;
 }
 
@@ -413,6 +431,9 @@ int main(int argc, char** argv) {
       restarts("periodic", periodic_gas(), 1500, 1500, {}, world);
       // the writer's cut had followed the bed down; the restart starts from equal slabs again
       restarts("balance", bed(9), 1000, 1000, bal, world);
+      DomainOptions mid;
+      if (world.size() == 2) mid.cuts = {0.0, 0.06, 0.12};
+      restarts("crossing", crossing(), 20, 200, mid, world);
       refusals(bed(9), low, world);
     }
   } catch (const std::exception& e) {
