@@ -218,6 +218,7 @@ class DomainSolver {
       agree(e, path);
       return bytes;
     }
+    refuse_gas_and_heat(path);
     const auto& p = solver_.particles();
     const auto& lists = solver_.neighbors();
     const std::size_t no = owned();
@@ -355,6 +356,17 @@ class DomainSolver {
     throw CheckpointError(path, m.substr(0, cut), m.substr(cut + 1) + " (on rank " + std::to_string(first) + ")");
   }
 
+  /// The gas's per-particle cell weights and per-cell sums, and the heat engine's counters and
+  /// contact ages, are not gathered or split yet (docs/scaling.md says what must be added): on
+  /// more than one rank a model with gas or heat is refused rather than half restored. Every rank
+  /// throws alike, with no communication.
+  static void refuse_gas_and_heat(const std::string& path) {
+    if constexpr (solver_type::has_gas || solver_type::has_heat)
+      throw CheckpointError(path, solver_type::has_gas ? "gas" : "heat",
+                            "a checkpoint of more than one rank holds the DEM state only so far; "
+                            "this model has gas or heat (save and load it on one rank)");
+  }
+
   /// A serial Solver of the whole scene (the global box), as a serial restart would build it.
   solver_type whole_scene() const {
     if constexpr (solver_type::has_gas)
@@ -387,6 +399,7 @@ class DomainSolver {
   /// the histories of every pair with a particle within a ghost depth and a skin of the slab (its
   /// ghosts-to-be, and whatever the first step's drift carries across a cut).
   Share read_share(const io::CheckpointReader& r) {
+    refuse_gas_and_heat(r.path());
     Share sh;
     sh.whole.emplace(whole_scene());
     solver_type& whole = *sh.whole;
