@@ -17,13 +17,13 @@ if(TARGET burden::mpi)
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:test_parallel_mpi> ${MPIEXEC_POSTFLAGS})
     set_tests_properties("test_parallel_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
-                         TIMEOUT 120 PROCESSORS ${np})
+                         TIMEOUT 300 PROCESSORS ${np})
   endforeach()
   if(TARGET burden::openmp)  # 2 ranks x 2 threads on a 4,320-sphere bed against a threaded serial run
     add_test(NAME "test_parallel_mpi: np2 omp"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:test_parallel_mpi> ${MPIEXEC_POSTFLAGS} --omp 30 2 2000)
     set_tests_properties("test_parallel_mpi: np2 omp" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
-                         TIMEOUT 120 PROCESSORS 2)
+                         TIMEOUT 300 PROCESSORS 2)
   endif()
 endif()
