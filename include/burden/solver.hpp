@@ -309,6 +309,9 @@ class Solver {
   void carry_history(Pairs&& pairs, WallPairs&& wall_pairs) {
     lists_.carry(std::forward<Pairs>(pairs), std::forward<WallPairs>(wall_pairs));
   }
+  /// The thermal update across ranks (heat/transfer.hpp's Halo): with one set, the update solves
+  /// for the owned temperatures only, with the other ranks.
+  void set_heat_halo(heat::Halo h) requires(has_heat) { heat_halo_ = std::move(h); }
 
   // ---- reading the state ----
 
@@ -572,9 +575,20 @@ class Solver {
         if (std::isfinite(hit.distance)) fn(std::size_t(i), w, hit.distance, std::size_t(walls_.material(w)));
       }
     };
-    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls);
-    if (thermal_.bad_particle() >= 0) {
-      const std::uint64_t id = p_.id[static_cast<std::size_t>(thermal_.bad_particle())];
+    heat::Halo* halo = heat_halo_ ? &*heat_halo_ : nullptr;
+    if (halo) {  // the ghosts' velocities are half a kick behind: a new contact's impact needs them
+      halo->owned = owned_count();
+      halo->refresh();
+    }
+    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls, halo);
+    long bad = thermal_.bad_particle();
+    std::uint64_t id = bad >= 0 ? p_.id[static_cast<std::size_t>(bad)] : 0;
+    if (halo) {  // a bad temperature on any rank stops every rank
+      const double worst = halo->max(bad >= 0 ? static_cast<double>(id) : -1.0);
+      bad = worst >= 0.0 ? 0 : -1;
+      id = bad >= 0 ? static_cast<std::uint64_t>(worst) : 0;
+    }
+    if (bad >= 0) {
       thermal_.clear_bad();
       const std::uint64_t at = step_;
       restore_good_state();
@@ -912,6 +926,7 @@ class Solver {
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
+  std::optional<heat::Halo> heat_halo_;  ///< parallel/ only, with heat
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -142,6 +143,26 @@ struct GasView {
   double T, eps;
 };
 
+/// What a domain-decomposed run (parallel/domain.hpp) gives the update; a serial run passes
+/// none and Eigen's solver runs. Slots [owned, size()) of the store are ghosts, copies of other
+/// ranks' particles. The unknowns are the owned temperatures: each rank keeps its own particles'
+/// rows (an owned-ghost pair's conductance goes in the owned row only, the ghost is a column) and
+/// a conjugate gradient with Eigen's Jacobi preconditioner and stopping rule sums its dot
+/// products over ranks and fetches the ghost entries of its search direction each iteration.
+struct Halo {
+  std::size_t owned = 0;                               ///< the solver sets it before each update
+  std::function<void()> refresh;                       ///< ghosts' whole state from their owners
+  std::function<void(std::vector<double>&)> exchange;  ///< a per-slot vector's ghost entries from their owners
+  std::function<void(double*, std::size_t)> sum;       ///< element-wise sum over ranks, in place
+  std::function<double(double)> max;                   ///< max over ranks
+};
+
+/// A contact age as a migrating particle carries it (parallel/domain.hpp), keyed by id pair.
+struct CarriedAge {
+  std::uint64_t key;
+  double age, t_c, g_coll;
+};
+
 /// The particles' thermal state beyond their fields: the contact ages that the collisional
 /// scheme needs, and the booked heat. Owned by the solver, copied with its good state.
 template <class H>
@@ -157,6 +178,27 @@ class Engine {
   /// Heat booked since the start, by mechanism, J.
   const HeatRates& totals() const noexcept { return totals_; }
   std::uint64_t updates() const noexcept { return updates_; }
+  /// Conjugate-gradient iterations of the last update.
+  int iterations() const noexcept { return iterations_; }
+  /// The pair loop's reach: radiation looks 2 d_p around the centre; the fluid lens of PFP
+  /// reaches a gap of R (a domain's ghosts must reach as far, parallel/domain.hpp).
+  static constexpr double cutoff(double rmax) noexcept {
+    return H::has_radiation ? 4.0 * rmax : (H::has_pairs ? 3.0 * rmax : 0.0);
+  }
+
+  /// The ages of the contacts of the particles `pick(id)` selects (a domain's migrants).
+  template <class Pick>
+  std::vector<CarriedAge> ages_of(Pick&& pick) const {
+    std::vector<CarriedAge> out;
+    for (const auto& [key, a] : ages_)
+      if (pick(key >> 32) || pick(key & 0xffffffffu)) out.push_back({key, a.age, a.t_c, a.g_coll});
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
+    return out;
+  }
+  /// Ages a migrant brought; this rank's own copy of a pair wins.
+  void carry_ages(const std::vector<CarriedAge>& in) {
+    for (const CarriedAge& c : in) ages_.try_emplace(c.key, ContactAge{c.age, c.t_c, c.g_coll, sweep_});
+  }
 
   /// Check the materials' thermal data before a run.
   void check(const MaterialTable& m) const {
@@ -164,10 +206,13 @@ class Engine {
   }
 
   /// One thermal update over dt. `gas_at(x)` gives the gas at a position; `walls(fn)` calls
-  /// fn(particle, wall, distance, wall material) for each particle-wall pair of the lists.
+  /// fn(particle, wall, distance, wall material) for each particle-wall pair of the lists. With
+  /// a halo, the rates and totals are sums over every rank's particles.
   template <class P, class GasAt, class WallContacts>
-  void update(P& p, const MaterialTable& mat, const Box& box, double dt, GasAt&& gas_at, WallContacts&& walls) {
+  void update(P& p, const MaterialTable& mat, const Box& box, double dt, GasAt&& gas_at, WallContacts&& walls,
+              const Halo* halo = nullptr) {
     const std::size_t n = p.size();
+    rows_ = halo ? std::min(halo->owned, n) : n;  // ghosts: columns only
     auto& T = p.template get<field::Temperature>();
     auto& Q = p.template get<field::HeatFlow>();
     Q.assign(n, 0.0);
@@ -176,7 +221,7 @@ class Engine {
     rhs_.assign(n, 0.0);
     trip_.clear();
     pairs_.clear();
-    if (n == 0) { rates_ = r; return; }
+    if (n == 0 && !halo) { rates_ = r; return; }  // a rank without particles still joins the sums
     // capacities and the explicit sources
     for (std::size_t i = 0; i < n; ++i) {
       const Material& m = mat[p.material[i]];
@@ -184,6 +229,7 @@ class Engine {
       diag_[i] = C / dt;
       rhs_[i] = C / dt * T[i];
       if constexpr (H::has_convection) {
+        if (i >= rows_) continue;
         const double q = p.template get<field::GasHeat>()[i];
         rhs_[i] += q;
         r.convection += std::abs(q);
@@ -207,16 +253,22 @@ class Engine {
         wall_terms_.push_back({i, G, s_.wall_temperature[wall]});
       });
     // assemble and solve
-    for (std::size_t i = 0; i < n; ++i) trip_.emplace_back(static_cast<int>(i), static_cast<int>(i), diag_[i]);
-    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    A.setFromTriplets(trip_.begin(), trip_.end());
-    Eigen::Map<Eigen::VectorXd> b(rhs_.data(), static_cast<Eigen::Index>(n));
-    Eigen::VectorXd x0 = Eigen::Map<Eigen::VectorXd>(T.data(), static_cast<Eigen::Index>(n));
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-    cg.setTolerance(s_.tolerance);
-    cg.setMaxIterations(1000);
-    cg.compute(A);
-    Eigen::VectorXd x = cg.solveWithGuess(b, x0);
+    for (std::size_t i = 0; i < rows_; ++i) trip_.emplace_back(static_cast<int>(i), static_cast<int>(i), diag_[i]);
+    Eigen::VectorXd x;
+    if (halo) {
+      x = solve_across(*halo, T, n);
+    } else {
+      Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+      A.setFromTriplets(trip_.begin(), trip_.end());
+      Eigen::Map<Eigen::VectorXd> b(rhs_.data(), static_cast<Eigen::Index>(n));
+      Eigen::VectorXd x0 = Eigen::Map<Eigen::VectorXd>(T.data(), static_cast<Eigen::Index>(n));
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+      cg.setTolerance(s_.tolerance);
+      cg.setMaxIterations(max_iterations);
+      cg.compute(A);
+      x = cg.solveWithGuess(b, x0);
+      iterations_ = static_cast<int>(cg.iterations());
+    }
     // book the flows at the new temperatures
     // HER per mechanism: sum over particles of |net heat of that mechanism| (the thesis's Fig. 6.7)
     q_st_.assign(n, 0.0);
@@ -229,7 +281,7 @@ class Engine {
       q_co_[e.i] += q_co; q_co_[e.j] -= q_co;
       q_pf_[e.i] += q_pf; q_pf_[e.j] -= q_pf;
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < rows_; ++i) {
       r.static_conduction += std::abs(q_st_[i]);
       r.collisional += std::abs(q_co_[i]);
       r.pfp += std::abs(q_pf_[i]);
@@ -252,7 +304,13 @@ class Engine {
     for (std::size_t i = 0; i < n; ++i) {
       if constexpr (H::has_convection) Q[i] += p.template get<field::GasHeat>()[i];
       T[i] = x[static_cast<Eigen::Index>(i)];
-      if (!(T[i] > 0.0) || !std::isfinite(T[i])) bad_ = static_cast<long>(i);
+      if (i < rows_ && (!(T[i] > 0.0) || !std::isfinite(T[i]))) bad_ = static_cast<long>(i);
+    }
+    if (halo) {  // every rank books every rank's heat
+      double v[9] = {r.convection, r.static_conduction, r.collisional, r.pfp, r.radiation, r.wall,
+                     r.net_convection, r.net_radiation, r.net_wall};
+      halo->sum(v, 9);
+      r = HeatRates{v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]};
     }
     rates_ = r;
     totals_ += r.scaled(dt);
@@ -314,11 +372,15 @@ class Engine {
   void collect_pairs(const P& p, const MaterialTable& mat, const Box& box, double dt, GasAt&& gas_at, HeatRates&) {
     const std::size_t n = p.size();
     const auto& T = p.template get<field::Temperature>();
+    if (n == 0) {  // a rank without particles (parallel/)
+      ages_.clear();
+      ++sweep_;
+      return;
+    }
     double rmax = 0;
     for (double r : p.radius) rmax = std::max(rmax, r);
-    // radiation looks 2 d_p around the centre; the fluid lens of PFP reaches a gap of R
-    const double cutoff = H::has_radiation ? 4.0 * rmax : 3.0 * rmax;
-    grid_.build(box, p.x, cutoff);
+    const double reach = cutoff(rmax);
+    grid_.build(box, p.x, reach);
     std::vector<double>& tsum = tsum_;
     std::vector<int>& tcount = tcount_;
     tsum.assign(n, 0.0);
@@ -327,8 +389,8 @@ class Engine {
     // positions moved less than half a skin since the solver last wrapped them: the nearest
     // image is a compare per axis, not a division and a rounding
     const NearestImage image(box);
-    const double cut2 = cutoff * cutoff;
-    for (std::size_t i = 0; i < n; ++i) {
+    const double cut2 = reach * reach;
+    for (std::size_t i = 0; i < rows_; ++i) {  // ghosts come after: no ghost-ghost pairs
       const Vec3 xi = p.x[i];
       const double ri = p.radius[i];
       grid_.for_each_near(grid_.coord(xi), [&](std::uint32_t j) {
@@ -350,7 +412,7 @@ class Engine {
       std::erase_if(ages_, [this](const auto& kv) { return kv.second.seen != sweep_; });
     if constexpr (H::has_radiation) {
       const Radiation& rad = h_.template get<Radiation>();
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = 0; i < rows_; ++i) {
         const GasView g = gas_at(p.x[i]);
         const double mean = tcount[i] ? tsum[i] / tcount[i] : g.T;
         const double Tl = Radiation::local_temperature(g.eps, g.T, mean, tcount[i]);
@@ -415,8 +477,59 @@ class Engine {
     diag_[i] += G;
     diag_[j] += G;
     trip_.emplace_back(static_cast<int>(i), static_cast<int>(j), -G);
-    trip_.emplace_back(static_cast<int>(j), static_cast<int>(i), -G);
+    if (j < rows_) trip_.emplace_back(static_cast<int>(j), static_cast<int>(i), -G);  // a ghost's row is its owner's
     pairs_.push_back({i, j, g_st, g_co, g_pf});
+  }
+
+  /// Eigen's ConjugateGradient over the ranks (Halo): x0 the current temperatures (ghosts'
+  /// included), the same Jacobi preconditioner, threshold max(tol^2 |b|^2, DBL_MIN) on |r|^2 and
+  /// iteration cap; the dot products summed over ranks, the search direction's ghost entries
+  /// fetched once per iteration. Returns every slot's new temperature (ghosts' from their owners).
+  Eigen::VectorXd solve_across(const Halo& h, const std::vector<double>& T, std::size_t n) {
+    using Vec = Eigen::VectorXd;
+    const auto rows = static_cast<Eigen::Index>(rows_);
+    Eigen::SparseMatrix<double, Eigen::RowMajor> A(rows, static_cast<Eigen::Index>(n));
+    A.setFromTriplets(trip_.begin(), trip_.end());
+    const Eigen::Map<const Vec> b(rhs_.data(), rows);
+    xs_.assign(T.begin(), T.end());
+    ps_.assign(n, 0.0);
+    Eigen::Map<Vec> x(xs_.data(), static_cast<Eigen::Index>(n)), pv(ps_.data(), static_cast<Eigen::Index>(n));
+    Vec inv(rows), res(rows), z(rows), q(rows);
+    for (Eigen::Index i = 0; i < rows; ++i) inv[i] = 1.0 / diag_[static_cast<std::size_t>(i)];
+    res = b - A * x;
+    double s[2] = {b.squaredNorm(), res.squaredNorm()};
+    h.sum(s, 2);
+    const double b2 = s[0];
+    double r2 = s[1];
+    iterations_ = 0;
+    if (b2 == 0.0) {
+      x.head(rows).setZero();
+    } else if (r2 >= std::max(s_.tolerance * s_.tolerance * b2, std::numeric_limits<double>::min())) {
+      const double threshold = std::max(s_.tolerance * s_.tolerance * b2, std::numeric_limits<double>::min());
+      pv.head(rows) = inv.cwiseProduct(res);
+      double abs_new = res.dot(pv.head(rows));
+      h.sum(&abs_new, 1);
+      while (iterations_ < max_iterations) {
+        h.exchange(ps_);
+        q.noalias() = A * pv;
+        double pq = pv.head(rows).dot(q);
+        h.sum(&pq, 1);
+        const double alpha = abs_new / pq;
+        x.head(rows) += alpha * pv.head(rows);
+        res -= alpha * q;
+        z = inv.cwiseProduct(res);
+        double t[2] = {res.squaredNorm(), res.dot(z)};  // one sum for both
+        h.sum(t, 2);
+        r2 = t[0];
+        if (r2 < threshold) break;
+        const double abs_old = abs_new;
+        abs_new = t[1];
+        pv.head(rows) = z + (abs_new / abs_old) * pv.head(rows);
+        ++iterations_;
+      }
+    }
+    h.exchange(xs_);  // the ghosts' new temperatures: the pair flows need them
+    return x;
   }
 
   static std::uint64_t pair_key(std::uint64_t a, std::uint64_t b) noexcept {
@@ -432,10 +545,13 @@ class Engine {
   H h_;
   Settings s_;
   HeatRates rates_, totals_;
+  static constexpr int max_iterations = 1000;
   std::uint64_t updates_ = 0, sweep_ = 0;
+  std::size_t rows_ = 0;  ///< particles whose rows this rank keeps: all, or the owned ones
+  int iterations_ = 0;
   long bad_ = -1;
   CellGrid grid_;
-  std::vector<double> diag_, rhs_, tsum_, q_st_, q_co_, q_pf_;
+  std::vector<double> diag_, rhs_, tsum_, q_st_, q_co_, q_pf_, xs_, ps_;
   std::vector<int> tcount_;
   std::vector<Eigen::Triplet<double>> trip_;
   std::vector<Pair> pairs_;
