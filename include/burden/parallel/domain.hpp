@@ -23,9 +23,17 @@
 //   * periodic along the cut axis: the rank at each end sends its ghosts to the other end shifted
 //     by the box length; locally the axis is bounded (the ghosts are the images). Periodic axes
 //     across the cuts stay periodic in each rank's Solver, as in a serial run.
+//   * heat (a model without gas): the ghosts reach the thermal pair loop's cutoff plus the skin
+//     (4 rmax with radiation, else 3 rmax); the same pair rules (an owned-ghost conductance in the
+//     owned row only, the ghost's temperature a known column; radiation's neighbour mean counts
+//     ghosts); the update solves for the owned temperatures by a conjugate gradient across the
+//     ranks (heat/transfer.hpp's Halo: Jacobi, dot products summed, the search direction's ghost
+//     entries sent along the refresh's lists each iteration); the collisional contact ages live
+//     like the histories (both ranks of an owned-ghost pair, carried by migrants, the receiver's
+//     copy wins); the rates are summed over ranks, and a bad temperature stops every rank.
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
-// Not yet here (docs/scaling.md): gas grid split, heat ghosts, checkpoints across rank counts,
-// adding or removing particles during a parallel run, OpenMP determinism across rank counts.
+// Not yet here (docs/scaling.md): gas grid split, checkpoints across rank counts, adding or
+// removing particles during a parallel run, OpenMP determinism across rank counts.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -85,11 +93,11 @@ class DomainSolver {
         solver_(std::move(materials), std::move(walls), local_settings(global, particles), law) {
     const int me = comm_.rank(), n = comm_.size();
     const int ax = opt_.axis;
-    // the gas grid is not split and the thermal pair loop knows no ghosts yet (docs/scaling.md)
-    if (n > 1 && (solver_type::has_gas || solver_type::has_heat))
+    // the gas grid is not split yet (docs/scaling.md)
+    if (n > 1 && solver_type::has_gas)
       throw ParameterError("ranks", "parameter 'ranks' = " + std::to_string(n) +
-                                        " is out of range for a model with gas or heat; allowed: [1, 1] "
-                                        "(only the DEM step runs across ranks so far)");
+                                        " is out of range for a model with gas; allowed: [1, 1] "
+                                        "(the DEM step and heat run across ranks, the gas not yet)");
     // every rank adds every particle in order (the ids are the serial run's), then drops the
     // others'; a particle outside this rank's local box is added at a point inside it instead
     const Box& lb = solver_.settings().box;
@@ -112,6 +120,9 @@ class DomainSolver {
     }
     solver_.prepare();
     if (n > 1) solver_.set_exchange([this](bool need) { return exchange(need); });
+    // heat: the thermal update's solve across the ranks
+    if constexpr (solver_type::has_heat)
+      if (n > 1) solver_.set_heat_halo(heat_halo());
   }
 
   DomainSolver(const DomainSolver&) = delete;  // the Solver's hook points at this object
@@ -172,6 +183,19 @@ class DomainSolver {
     return t;
   }
 
+  /// Heat: the thermal energy sum m c T of every rank's particles, J (every rank gets it).
+  double thermal_energy() const requires(solver_type::has_heat) {
+    const auto& p = solver_.particles();
+    const auto& T = p.template get<field::Temperature>();
+    double e = 0;
+    for (std::size_t i = 0; i < owned(); ++i) e += p.mass[i] * solver_.materials()[p.material[i]].heat_capacity * T[i];
+    return comm_.sum(e);
+  }
+  /// Heat: the last update's rates by mechanism, W, over every rank (the engine sums them).
+  const heat::HeatRates& heat_rates() const requires(solver_type::has_heat) { return solver_.thermal().rates(); }
+  /// Heat: bytes this rank sent for the thermal solve's halo (ghost values per CG iteration).
+  std::uint64_t heat_halo_bytes() const noexcept { return heat_bytes_; }
+
   /// Every owned particle's id, position, velocity and spin, on rank 0 (sorted by id); empty
   /// elsewhere. Positions wrapped into the global box along its periodic axes.
   std::vector<GatheredParticle> gather() const {
@@ -200,6 +224,9 @@ class DomainSolver {
     Settings s = g;
     s.skin = g.skin < 0.0 ? (rmax > 0 ? 0.2 * rmax : 1e-3) : g.skin;  // the Solver's own rule
     depth_ = 2.0 * rmax + s.skin;
+    // heat: the thermal pair loop reaches further than a contact (radiation 4 rmax, PFP 3 rmax),
+    // from positions up to half a skin off the last build's, as the contacts
+    if constexpr (solver_type::has_heat) depth_ = std::max(depth_, solver_type::thermal_type::cutoff(rmax) + s.skin);
     const int ax = opt_.axis;
     slabs_ = opt_.cuts.empty() ? Slabs::uniform(g.box, comm_.size(), ax) : Slabs{ax, opt_.cuts};
     require("DomainOptions.cuts count", static_cast<double>(slabs_.cut.size()),
@@ -267,6 +294,9 @@ class DomainSolver {
           histories_of(solver_.neighbors(), p.id,
                        [&](std::size_t i) { return i < no && dest[i] != me && dir_of(i) == d; }, hp[d], hw[d]);
       }
+      // heat: the migrants' contact ages go along, like the histories
+      if constexpr (solver_type::has_heat)
+        if (pass == 0) carry_ages(no, dest, dir_of);
       std::vector<std::size_t> gone;
       std::uint64_t count[2] = {0, 0};
       Buffer rec[2];
@@ -370,6 +400,67 @@ class DomainSolver {
     }
   }
 
+  // ---- heat across ranks ----
+
+  /// The thermal solve's view of the ranks: the ghosts refreshed before the update, one double
+  /// per ghost along the refresh's send lists, sums and maxima over ranks.
+  heat::Halo heat_halo() {
+    heat::Halo h;
+    h.refresh = [this] { refresh_ghosts(); };
+    h.exchange = [this](std::vector<double>& v) { exchange_values(v); };
+    h.sum = [this](double* v, std::size_t k) {
+      std::vector<double> s(v, v + k);
+      comm_.sum_in_place(s);
+      std::copy(s.begin(), s.end(), v);
+    };
+    h.max = [this](double v) { return comm_.max(v); };
+    return h;
+  }
+
+  /// v's ghost entries overwritten from their owners' entries (same order as the refresh).
+  void exchange_values(std::vector<double>& v) {
+    Buffer out[2], in[2];
+    for (int d = 0; d < 2; ++d) {
+      Writer w(out[d]);
+      for (std::uint32_t i : send_[d]) w.put(v[i]);
+      heat_bytes_ += out[d].size();
+    }
+    comm_.sendrecv(out[1], up(), in[0], down());
+    comm_.sendrecv(out[0], down(), in[1], up());
+    for (int d = 0; d < 2; ++d) {
+      Reader r(in[d]);
+      for (std::size_t i = ghost_from_[d]; !r.done(); ++i) v[i] = r.template get<double>();
+    }
+  }
+
+  /// The contact ages of the particles about to leave go to the rank each goes to; a pair that
+  /// was owned-owned here finds its age there (the receiver's own copy wins).
+  template <class DirOf>
+  void carry_ages(std::size_t no, const std::vector<int>& dest, DirOf&& dir_of) {
+    const auto& p = solver_.particles();
+    const int me = comm_.rank();
+    std::vector<std::uint64_t> ids[2];
+    for (std::size_t i = 0; i < no; ++i)
+      if (dest[i] != me) ids[dir_of(i)].push_back(p.id[i]);
+    Buffer out[2], in[2];
+    for (int d = 0; d < 2; ++d) {
+      std::sort(ids[d].begin(), ids[d].end());
+      Writer w(out[d]);
+      if (ids[d].empty()) continue;
+      for (const heat::CarriedAge& a : solver_.thermal().ages_of(
+               [&](std::uint64_t id) { return std::binary_search(ids[d].begin(), ids[d].end(), id); }))
+        w.put(a);
+    }
+    comm_.sendrecv(out[1], up(), in[0], down());
+    comm_.sendrecv(out[0], down(), in[1], up());
+    std::vector<heat::CarriedAge> got;
+    for (auto& b : in) {
+      Reader r(b);
+      while (!r.done()) got.push_back(r.template get<heat::CarriedAge>());
+    }
+    solver_.thermal().carry_ages(got);
+  }
+
   C comm_;
   Settings global_;
   DomainOptions opt_;
@@ -382,6 +473,7 @@ class DomainSolver {
   std::size_t record_ = record_bytes<particles_type>();
   std::uint64_t steps_ = 0, last_balance_ = 0, migrated_ = 0, rebalances_ = 0;
   double imbalance_ = 1.0;
+  std::uint64_t heat_bytes_ = 0;
 };
 
 }  // namespace burden::parallel
