@@ -8,7 +8,11 @@
 //   1. radiating: static + collisional + PFP conduction + radiation (ghosts 4 rmax + skin deep);
 //   2. closed:    static + collisional + PFP, no walls' heat, no radiation: sum m c T must stay
 //                 constant to the solver's tolerance, on every rank count.
+//   3. still:     a lattice that never moves (PFP and radiation only): the positions are the same
+//                 bits on every rank count, so only the solve's round-off is left in T.
 // The slabs are cut at 2.5 cm, inside the settling bed: pairs cross the cut, particles migrate.
+// `test_parallel_heat_mpi --bed LAYERS SIDE STEPS` runs a bigger radiating bed the same way (cut
+// at mid height) and prints the solve's costs.
 #include <burden/burden.hpp>
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
@@ -17,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -47,7 +52,7 @@ struct Scene {
 Scene still_lattice(Scene c) {
   c.s.gravity = {0, 0, 0};
   for (std::size_t k = 0; k < c.specs.size(); ++k) {
-    const std::size_t l = k / 36;
+    const std::size_t l = k / 36;  // the 9 x 6 x 6 bed
     c.specs[k].x.y = 0.01 + 0.012 * static_cast<double>(l);
     c.specs[k].v = {};
     c.specs[k].w = {};
@@ -56,9 +61,10 @@ Scene still_lattice(Scene c) {
 }
 
 /// 9 layers of 6 x 6 spheres of radius 4-5 mm falling onto an 8 cm square floor (x-z periodic),
-/// 1200 K at the bottom layer down to 400 K at the top. A soft, conductive stone of small heat
+/// 1200 K at the bottom layer down to 400 K at the top (a bigger bed for --bed: `side` spheres
+/// a side over a floor `side` x 1.33 cm wide, the same temperatures spread over its layers). A soft, conductive stone of small heat
 /// capacity, so that a pair's time constant (C / G ~ 0.05 s) is well inside the run.
-Scene hot_bed() {
+Scene hot_bed(int layers = 9, int side = 6) {
   Scene c;
   Material m;
   m.youngs_modulus = 1e6;
@@ -69,20 +75,21 @@ Scene hot_bed() {
   c.mt.add(m);
   c.walls.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
   c.s.box.lo = {0, 0, 0};
-  c.s.box.hi = {0.08, 0.21, 0.08};
+  const double w = 0.08 * side / 6.0;
+  c.s.box.hi = {w, 0.02 * layers + 0.03, w};
   c.s.box.periodic = {true, false, true};
   c.s.dt = 4e-5;
   c.s.heat.interval = 10;
   Random rng(7);
-  const double pitch = 0.08 / 6;
-  for (int l = 0; l < 9; ++l)
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) {
+  const double pitch = w / side;
+  for (int l = 0; l < layers; ++l)
+    for (int a = 0; a < side; ++a)
+      for (int b = 0; b < side; ++b) {
         ParticleSpec p{{0.5 * pitch + pitch * a, 0.02 + 0.02 * l, 0.5 * pitch + pitch * b},
                        0.004 + 0.001 * rng.uniform(0, 1), 0,
                        {0.3 * rng.normal(), -0.5 + 0.3 * rng.normal(), 0.3 * rng.normal()},
                        {10 * rng.normal(), 10 * rng.normal(), 10 * rng.normal()}};
-        p.temperature = 1200.0 - 100.0 * l + 20.0 * rng.uniform(-1, 1);
+        p.temperature = 1200.0 - 800.0 * l / std::max(layers - 1, 1) + 20.0 * rng.uniform(-1, 1);
         c.specs.push_back(p);
       }
   return c;
@@ -114,11 +121,12 @@ double energy_of(const Solver<Model>& s) {
 
 /// Run the scene both ways and compare on rank 0; `closed`: sum m c T must be conserved.
 template <class Model>
-void compare(const char* name, const Scene& c, int steps, bool closed, double tol_T, const MpiComm& world) {
+void compare(const char* name, const Scene& c, int steps, bool closed, double tol_T, const MpiComm& world,
+             double cut = 0.025) {
   const int rank = world.rank();
   const bool still = c.s.gravity.y == 0.0;
   DomainOptions opt;
-  if (world.size() == 2) opt.cuts = {0.0, 0.025, c.s.box.hi.y};
+  if (world.size() == 2) opt.cuts = {0.0, cut, c.s.box.hi.y};
   DomainSolver<Model, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
   const double e0 = dom.thermal_energy();
   const auto t0 = std::chrono::steady_clock::now();
@@ -195,10 +203,10 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     for (const auto& h : tot) tot_dev = std::max(tot_dev, std::abs(h[0] - h[1]) / std::max(std::abs(h[1]), 1e-300));
     std::printf("%s: ranks %d, %d steps, %d heat updates, %.3f s (serial %.3f s, comm share %.1f %%), ghosts %lld, "
                 "migrated %lld\n  CG iterations per update %.2f (max %d; serial %.2f), halo %lld bytes in all "
-                "(%.0f per update)\n",
+                "(%.0f per update), plus the refresh before each update: %zu bytes per ghost record\n",
                 name, world.size(), steps, updates, wall, ref_wall, 100 * comm_share, (long long)ghosts,
                 (long long)migrated, double(iters) / updates, iters_max, double(ref_iters) / updates, (long long)halo,
-                double(halo) / updates);
+                double(halo) / updates, record_bytes<typename Solver<Model>::particles_type>());
     std::printf("  T in [%.1f, %.1f] K, largest change %.1f K; vs serial: max |dT| %.2e K (rel %.2e), "
                 "sum m c T rel %.2e, HER rel max %.2e (static %.4e W, coll %.4e W, pfp %.4e W, rad %.4e W), "
                 "totals rel max %.2e, max |dx| %.2e m, max |dv| %.2e m/s\n",
@@ -237,11 +245,17 @@ int main(int argc, char** argv) {
   MpiComm world;
   const int rank = world.rank();
   try {
-    // moving beds: the trajectories' round-off (1e-11 m) reaches the conductances, ~1e-10 in T
-    compare<Radiating>("radiating", hot_bed(), 4000, false, 1e-9, world);
-    compare<Closed>("closed", hot_bed(), 4000, true, 1e-9, world);
-    // still: only the solve's sums differ (tolerance 1e-14 on the relative residual)
-    compare<Radiating>("still", still_lattice(hot_bed()), 2000, false, 1e-12, world);
+    if (argc >= 2 && std::string(argv[1]) == "--bed") {  // a bigger bed, for the costs in docs/scaling.md
+      const int layers = argc > 2 ? std::atoi(argv[2]) : 20, side = argc > 3 ? std::atoi(argv[3]) : 12;
+      const int steps = argc > 4 ? std::atoi(argv[4]) : 2000;
+      compare<Radiating>("bed", hot_bed(layers, side), steps, false, 1e-9, world, 0.01 * layers);
+    } else {
+      // moving beds: the trajectories' round-off (1e-11 m) reaches the conductances, ~1e-10 in T
+      compare<Radiating>("radiating", hot_bed(), 4000, false, 1e-9, world);
+      compare<Closed>("closed", hot_bed(), 4000, true, 1e-9, world);
+      // still: only the solve's sums differ (tolerance 1e-14 on the relative residual)
+      compare<Radiating>("still", still_lattice(hot_bed()), 2000, false, 1e-12, world);
+    }
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
     ++failures;
