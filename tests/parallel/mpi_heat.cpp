@@ -203,10 +203,10 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     for (const auto& h : tot) tot_dev = std::max(tot_dev, std::abs(h[0] - h[1]) / std::max(std::abs(h[1]), 1e-300));
     std::printf("%s: ranks %d, %d steps, %d heat updates, %.3f s (serial %.3f s, comm share %.1f %%), ghosts %lld, "
                 "migrated %lld\n  CG iterations per update %.2f (max %d; serial %.2f), halo %lld bytes in all "
-                "(%.0f per update), plus the refresh before each update: %zu bytes per ghost record\n",
+                "(%.0f per update: the ghosts' velocities, then a double per ghost per CG exchange)\n",
                 name, world.size(), steps, updates, wall, ref_wall, 100 * comm_share, (long long)ghosts,
                 (long long)migrated, double(iters) / updates, iters_max, double(ref_iters) / updates, (long long)halo,
-                double(halo) / updates, record_bytes<typename Solver<Model>::particles_type>());
+                double(halo) / updates);
     std::printf("  T in [%.1f, %.1f] K, largest change %.1f K; vs serial: max |dT| %.2e K (rel %.2e), "
                 "sum m c T rel %.2e, HER rel max %.2e (static %.4e W, coll %.4e W, pfp %.4e W, rad %.4e W), "
                 "totals rel max %.2e, max |dx| %.2e m, max |dv| %.2e m/s\n",

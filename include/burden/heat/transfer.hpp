@@ -151,7 +151,7 @@ struct GasView {
 /// products over ranks and fetches the ghost entries of its search direction each iteration.
 struct Halo {
   std::size_t owned = 0;                               ///< the solver sets it before each update
-  std::function<void()> refresh;                       ///< ghosts' whole state from their owners
+  std::function<void()> refresh;                       ///< ghosts' state from their owners, before the update
   std::function<void(std::vector<double>&)> exchange;  ///< a per-slot vector's ghost entries from their owners
   std::function<void(double*, std::size_t)> sum;       ///< element-wise sum over ranks, in place
   std::function<double(double)> max;                   ///< max over ranks

@@ -402,11 +402,13 @@ class DomainSolver {
 
   // ---- heat across ranks ----
 
-  /// The thermal solve's view of the ranks: the ghosts refreshed before the update, one double
+  /// The thermal solve's view of the ranks: the ghosts' velocities before the update, one double
   /// per ghost along the refresh's send lists, sums and maxima over ranks.
   heat::Halo heat_halo() {
     heat::Halo h;
-    h.refresh = [this] { refresh_ghosts(); };
+    // the update reads x, radius, mass, material, id, v and T: since this step's refresh only
+    // the owners' second half kick changed v (a new contact's impact speed needs it)
+    h.refresh = [this] { exchange_values(solver_.particles().v); };
     h.exchange = [this](std::vector<double>& v) { exchange_values(v); };
     h.sum = [this](double* v, std::size_t k) {
       std::vector<double> s(v, v + k);
@@ -418,7 +420,8 @@ class DomainSolver {
   }
 
   /// v's ghost entries overwritten from their owners' entries (same order as the refresh).
-  void exchange_values(std::vector<double>& v) {
+  template <class T>
+  void exchange_values(std::vector<T>& v) {
     Buffer out[2], in[2];
     for (int d = 0; d < 2; ++d) {
       Writer w(out[d]);
@@ -429,7 +432,7 @@ class DomainSolver {
     comm_.sendrecv(out[0], down(), in[1], up());
     for (int d = 0; d < 2; ++d) {
       Reader r(in[d]);
-      for (std::size_t i = ghost_from_[d]; !r.done(); ++i) v[i] = r.template get<double>();
+      for (std::size_t i = ghost_from_[d]; !r.done(); ++i) v[i] = r.template get<T>();
     }
   }
 
