@@ -9,7 +9,8 @@
 //   2. closed:    static + collisional + PFP, no walls' heat, no radiation: sum m c T must stay
 //                 constant to the solver's tolerance, on every rank count.
 //   3. still:     a lattice that never moves (PFP and radiation only): the positions are the same
-//                 bits on every rank count, so only the solve's round-off is left in T.
+//                 bits on every rank count, so only the solve's round-off is left in T;
+//   4. a temperature gone bad on one rank stops every rank at the same update.
 // The slabs are cut at 2.5 cm, inside the settling bed: pairs cross the cut, particles migrate.
 // `test_parallel_heat_mpi --bed LAYERS SIDE STEPS` runs a bigger radiating bed the same way (cut
 // at mid height) and prints the solve's costs.
@@ -238,6 +239,40 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     }
   }
 }
+/// A temperature gone bad on the top rank alone (its topmost particle, far from the cut, set to
+/// -1e4 K) must stop every rank at the same update, all naming that particle.
+void bad_on_one_rank(const MpiComm& world) {
+  const Scene c = hot_bed();
+  DomainOptions opt;
+  if (world.size() == 2) opt.cuts = {0.0, 0.025, c.s.box.hi.y};
+  DomainSolver<Closed, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+  dom.run(25);
+  std::uint64_t id = 0;
+  if (world.rank() == world.size() - 1) {
+    auto& p = dom.local().particles();
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < dom.owned(); ++i)
+      if (p.x[i].y > p.x[top].y) top = i;
+    p.template get<field::Temperature>()[top] = -1e4;
+    id = p.id[top];
+  }
+  id = static_cast<std::uint64_t>(world.max(static_cast<std::int64_t>(id)));
+  std::int64_t caught = 0, at = -1, named = 0;
+  try {
+    dom.run(20);
+  } catch (const NonFiniteError& e) {
+    caught = 1;
+    at = static_cast<std::int64_t>(e.step());
+    named = e.particle_id() == id;
+  }
+  const auto all = world.sum(caught), same_step = world.sum(static_cast<std::int64_t>(at == 30)),
+             all_named = world.sum(named);
+  if (world.rank() == 0)
+    std::printf("bad temperature on rank %d: %lld of %d ranks stopped at step 30, %lld naming particle %llu\n",
+                world.size() - 1, (long long)all, world.size(), (long long)all_named, (unsigned long long)id);
+  check(all == world.size() && same_step == world.size() && all_named == world.size(),
+        "a bad temperature on one rank stops every rank", world.rank());
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -255,6 +290,7 @@ int main(int argc, char** argv) {
       compare<Closed>("closed", hot_bed(), 4000, true, 1e-9, world);
       // still: only the solve's sums differ (tolerance 1e-14 on the relative residual)
       compare<Radiating>("still", still_lattice(hot_bed()), 2000, false, 1e-12, world);
+      bad_on_one_rank(world);
     }
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
