@@ -5,7 +5,8 @@
 // by id), the thermal energy sum m c T, the last update's heat rates and the booked totals must
 // agree with the serial run to the CG tolerance, the trajectories to round-off; one rank must be
 // the serial run bit for bit.
-//   1. radiating: static + collisional + PFP conduction + radiation (ghosts 4 rmax + skin deep);
+//   1. radiating: static + collisional + PFP conduction + radiation (ghosts 4 rmax + skin deep),
+//                 and the floor's conduction at 600 K;
 //   2. closed:    static + collisional + PFP, no walls' heat, no radiation: sum m c T must stay
 //                 constant to the solver's tolerance, on every rank count.
 //   3. still:     a lattice that never moves (PFP and radiation only): the positions are the same
@@ -33,7 +34,7 @@ namespace {
 struct Radiating {
   using contact = contact::ThesisLaw;
   using heat = heat::Transfer<heat::StaticConduction, heat::CollisionalConduction, heat::ParticleFluidParticle,
-                              heat::Radiation>;
+                              heat::Radiation, heat::WallConduction>;
 };
 struct Closed {
   using contact = contact::ThesisLaw;
@@ -81,6 +82,7 @@ Scene hot_bed(int layers = 9, int side = 6) {
   c.s.box.periodic = {true, false, true};
   c.s.dt = 4e-5;
   c.s.heat.interval = 10;
+  c.s.heat.wall_temperature = {600.0};  // read by the radiating model only
   Random rng(7);
   const double pitch = w / side;
   for (int l = 0; l < layers; ++l)
@@ -196,9 +198,9 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     auto near = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-8 * (std::abs(b) + 1e-6 * scale); };
     const double her[][2] = {{rates.static_conduction, rr.static_conduction}, {rates.collisional, rr.collisional},
                              {rates.pfp, rr.pfp}, {rates.radiation, rr.radiation},
-                             {rates.net_radiation, rr.net_radiation}, {rates.wall, rr.wall}};
+                             {rates.net_radiation, rr.net_radiation}, {rates.wall, rr.wall}, {rates.net_wall, rr.net_wall}};
     const double tot[][2] = {{totals.static_conduction, rt.static_conduction}, {totals.collisional, rt.collisional},
-                             {totals.pfp, rt.pfp}, {totals.radiation, rt.radiation}};
+                             {totals.pfp, rt.pfp}, {totals.radiation, rt.radiation}, {totals.wall, rt.wall}};
     double her_dev = 0, tot_dev = 0;
     for (const auto& h : her) her_dev = std::max(her_dev, std::abs(h[0] - h[1]) / std::max(std::abs(h[1]), 1e-300));
     for (const auto& h : tot) tot_dev = std::max(tot_dev, std::abs(h[0] - h[1]) / std::max(std::abs(h[1]), 1e-300));
@@ -209,10 +211,10 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
                 (long long)migrated, double(iters) / updates, iters_max, double(ref_iters) / updates, (long long)halo,
                 double(halo) / updates);
     std::printf("  T in [%.1f, %.1f] K, largest change %.1f K; vs serial: max |dT| %.2e K (rel %.2e), "
-                "sum m c T rel %.2e, HER rel max %.2e (static %.4e W, coll %.4e W, pfp %.4e W, rad %.4e W), "
+                "sum m c T rel %.2e, HER rel max %.2e (static %.4e W, coll %.4e W, pfp %.4e W, rad %.4e W, wall %.4e W), "
                 "totals rel max %.2e, max |dx| %.2e m, max |dv| %.2e m/s\n",
                 Tmin, Tmax, moved, dT, dT_rel, rel(e1, re1), her_dev, rr.static_conduction, rr.collisional, rr.pfp,
-                rr.radiation, tot_dev, dx, dv);
+                rr.radiation, rr.wall, tot_dev, dx, dv);
     std::printf("  sum m c T drift: this run %.2e, serial %.2e (relative)\n", rel(e1, e0), rel(re1, re0));
     const std::string n(name);
     check(all, n + ": every id gathered once", rank);
@@ -221,6 +223,8 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     check(rr.pfp > 0, n + ": PFP is active", rank);
     if (!still) check(rr.static_conduction > 0 && rt.collisional > 0, n + ": contact conduction is active", rank);
     if constexpr (Model::heat::has_radiation) check(rr.radiation > 0, n + ": radiation is active", rank);
+    if constexpr (Model::heat::template has<heat::WallConduction>)
+      if (!still) check(rr.wall > 0, n + ": the floor conducts", rank);
     check(dT_rel < tol_T, n + ": temperatures (max rel " + std::to_string(dT_rel) + ")", rank);
     check(rel(e1, re1) < 1e-12, n + ": thermal energy vs serial", rank);
     for (const auto& h : her) check(near(h[0], h[1], rr.total()), n + ": HER by mechanism vs serial", rank);
