@@ -364,6 +364,9 @@ class Solver {
   }
   /// Whether the lists and first forces exist (prepare() has run, or a prepared run was loaded).
   bool prepared() const noexcept { return prepared_; }
+  /// The thermal update across ranks (heat/transfer.hpp's Halo): with one set, the update solves
+  /// for the owned temperatures only, with the other ranks.
+  void set_heat_halo(heat::Halo h) requires(has_heat) { heat_halo_ = std::move(h); }
 
   // ---- reading the state ----
 
@@ -633,10 +636,21 @@ class Solver {
         if (std::isfinite(hit.distance)) fn(std::size_t(i), w, hit.distance, std::size_t(walls_.material(w)));
       }
     };
+    heat::Halo* halo = heat_halo_ ? &*heat_halo_ : nullptr;
+    if (halo) {  // the ghosts' velocities are half a kick behind: a new contact's impact needs them
+      halo->owned = owned_count();
+      halo->refresh();
+    }
     thermal_.set_threads(threads_used());
-    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls);
-    if (thermal_.bad_particle() >= 0) {
-      const std::uint64_t id = p_.id[static_cast<std::size_t>(thermal_.bad_particle())];
+    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls, halo);
+    long bad = thermal_.bad_particle();
+    std::uint64_t id = bad >= 0 ? p_.id[static_cast<std::size_t>(bad)] : 0;
+    if (halo) {  // a bad temperature on any rank stops every rank
+      const double worst = halo->max(bad >= 0 ? static_cast<double>(id) : -1.0);
+      bad = worst >= 0.0 ? 0 : -1;
+      id = bad >= 0 ? static_cast<std::uint64_t>(worst) : 0;
+    }
+    if (bad >= 0) {
       thermal_.clear_bad();
       const std::uint64_t at = step_;
       restore_good_state();
@@ -999,6 +1013,7 @@ class Solver {
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
   [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoCoupling> ranks_;  ///< parallel/ only
+  std::optional<heat::Halo> heat_halo_;  ///< parallel/ only, with heat
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;

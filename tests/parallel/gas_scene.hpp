@@ -17,10 +17,10 @@ struct GasDem {
   using grid = fluid::Cartesian<2>;
 };
 
-/// The same with a convection law: still refused on more than one rank (the thermal engine's
-/// pair loop knows no ghosts yet).
+/// The same with heat: convection from the gas, static contact conduction and radiation (the
+/// coupling's heat exchange summed over ranks, the thermal solve across them).
 struct GasHeatDem : GasDem {
-  using heat = heat::Transfer<heat::NusseltThesis>;
+  using heat = heat::Transfer<heat::NusseltThesis, heat::StaticConduction, heat::Radiation>;
 };
 
 struct GasBed {
@@ -65,9 +65,23 @@ struct GasBed {
                            {10 * rng.normal(), 10 * rng.normal(), 10 * rng.normal()}});
   }
   /// The mesh spans the box: 8 x (height / 1 cm) cells.
-  coupling_type coupling() const {
+  template <class M = GasDem>
+  typename Solver<M>::coupling_type coupling() const {
     const int ny = static_cast<int>(s.box.hi.y / 0.01 + 0.5);
-    return coupling_type(fluid::Cartesian<2>({8, ny}, s.box.lo, s.box.hi), gs, cs);
+    return typename Solver<M>::coupling_type(fluid::Cartesian<2>({8, ny}, s.box.lo, s.box.hi), gs, cs);
+  }
+  /// With heat: gas blown in at 600 K into a bed at 300 K (a low heat capacity, so the bed warms
+  /// within the run), the lower half of the spheres a little warmer than the upper.
+  void make_hot() {
+    Material m = mt[0];
+    m.heat_capacity = 20.0;
+    m.conductivity = 5.0;
+    m.emissivity = 0.8;
+    mt = MaterialTable{};
+    mt.add(m);
+    gs.inlets[0].temperature = 600.0;
+    s.heat.initial_temperature = 300.0;
+    for (auto& sp : specs) sp.temperature = 300.0 + (sp.x.y < 0.5 * s.box.hi.y ? 40.0 : 0.0);
   }
 };
 

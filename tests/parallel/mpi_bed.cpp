@@ -190,13 +190,40 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
   return cut;
 }
 
-/// The gas bed both ways, with a cut through the bed (where cells hold both ranks' particles).
+/// Every owned particle's temperature on rank 0, indexed by id (empty elsewhere).
+template <class D>
+std::vector<double> gather_temperatures(const D& dom, std::size_t n, const MpiComm& world) {
+  Buffer mine;
+  Writer w(mine);
+  const auto& p = dom.local().particles();
+  for (std::size_t i = 0; i < dom.owned(); ++i) {
+    w.put(p.id[i]);
+    w.put(p.template get<field::Temperature>()[i]);
+  }
+  std::vector<double> T(world.rank() == 0 ? n : 0, NAN);
+  for (const Buffer& b : world.gather(mine)) {
+    Reader r(b);
+    while (!r.done()) {
+      const auto id = r.get<std::uint64_t>();
+      T.at(id) = r.get<double>();
+    }
+  }
+  return T;
+}
+
+/// The gas bed both ways, with a cut through the bed (where cells hold both ranks' particles);
+/// with a model with heat (test::GasHeatDem) the temperatures, the thermal energy and the heat
+/// exchanged with the gas too.
+template <class M = test::GasDem>
 void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm& world) {
+  constexpr bool hot = Solver<M>::has_heat;
+  const std::string name = hot ? "gas+heat" : "gas";
   const int rank = world.rank();
-  const test::GasBed c(layers);
+  test::GasBed c(layers);
+  if constexpr (hot) c.make_hot();
   DomainOptions opt;
   if (world.size() == 2) opt.cuts = {0.0, cut, c.s.box.hi.y};
-  DomainSolver<test::GasDem, MpiComm> dom(world, c.mt, c.walls, c.s, c.coupling(), c.specs, opt);
+  DomainSolver<M, MpiComm> dom(world, c.mt, c.walls, c.s, c.template coupling<M>(), c.specs, opt);
   const int interval = c.cs.interval;
   const auto t0 = std::chrono::steady_clock::now();
   const double comm0 = dom.comm().comm_seconds();
@@ -209,7 +236,7 @@ void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm&
     // interphase momentum: the owned particles' fluid forces (the field they are kicked with)
     // against the cells' reaction, each summed over the ranks
     const auto& p = dom.local().particles();
-    const auto& ff = p.get<field::FluidForce>();
+    const auto& ff = p.template get<field::FluidForce>();
     Vec3 f{}, react{};
     for (std::size_t i = 0; i < dom.owned(); ++i) f += ff[i];
     for (const Vec3& q : dom.local().coupling().reaction()) react += q;
@@ -231,8 +258,15 @@ void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm&
   const auto ghosts = world.sum(static_cast<std::int64_t>(dom.ghosts()));
   const auto migrated = world.sum(static_cast<std::int64_t>(dom.migrated()));
   const Vec3 fluid_total = cp.last_report().particle_force;
+  [[maybe_unused]] double thermal = 0, gas_heat = 0;
+  std::vector<double> T_dom;
+  if constexpr (hot) {
+    thermal = dom.thermal_energy();
+    gas_heat = cp.last_report().heat_to_particles;  // the whole domain's, every rank
+    T_dom = gather_temperatures(dom, c.specs.size(), world);
+  }
   if (rank == 0) {
-    Solver<test::GasDem> ref(c.mt, c.walls, c.s, c.coupling());
+    Solver<M> ref(c.mt, c.walls, c.s, c.template coupling<M>());
     for (const auto& s : c.specs) ref.add_particle(s);
     const auto r0 = std::chrono::steady_clock::now();
     ref.run(static_cast<std::uint64_t>(steps / interval * interval));
@@ -270,10 +304,10 @@ void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm&
                       norm(ref.coupling().last_report().particle_force);
     double weight = 0;
     for (std::size_t i = 0; i < p.size(); ++i) weight += p.mass[i] * 9.81;
-    std::printf("gas: ranks %d, %zu particles, %d steps (%llu exchanges) in %.3f s (serial %.3f s), comm share %.1f %%, "
+    std::printf("%s: ranks %d, %zu particles, %d steps (%llu exchanges) in %.3f s (serial %.3f s), comm share %.1f %%, "
                 "coupling share %.1f %% (gas solve %.1f %%), %.0f bytes reduced per exchange, ghosts %lld, "
                 "migrated %lld, fluid force %.3f of the weight\n",
-                world.size(), p.size(), steps, (unsigned long long)cp.exchanges(), wall_max, ref_wall, 100 * comm_share,
+                name.c_str(), world.size(), p.size(), steps, (unsigned long long)cp.exchanges(), wall_max, ref_wall, 100 * comm_share,
                 100 * coupling_share, 100 * gas_share, bytes_per_exchange, (long long)ghosts, (long long)migrated,
                 ref.coupling().last_report().particle_force.y / weight);
     std::printf("  vs serial: particles %lld/%zu, contacts %lld/%lld, |dm|/m %.2e, |dP| %.2e kg m/s (|P| %.2e), "
@@ -282,27 +316,49 @@ void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm&
                 (long long)t.particles, p.size(), (long long)t.contacts, (long long)contacts, rel(t.mass, mass),
                 norm(t.momentum - P), norm(P), rel(t.kinetic_energy, ref.kinetic_energy()), dx, dv, dp, pmax - pmin, du,
                 umax, fr, worst_balance, disagree);
-    check(all, "gas: every id gathered once", rank);
-    check(t.particles == static_cast<std::int64_t>(p.size()), "gas: particle count", rank);
-    check(rel(t.mass, mass) < 1e-14, "gas: mass", rank);
-    check(std::abs(t.contacts - contacts) <= std::max<std::int64_t>(1, contacts / 200), "gas: contact count", rank);
-    check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), "gas: momentum", rank);
-    check(rel(t.kinetic_energy, ref.kinetic_energy()) < 1e-7, "gas: kinetic energy", rank);
-    check(dx < tol_x, "gas: positions (max |dx| " + std::to_string(dx) + " m)", rank);
-    check(dp < 1e-8 * (pmax - pmin) && du < 1e-8 * umax, "gas: pressure and velocity fields as the serial run's", rank);
-    check(fr < 1e-8, "gas: the fluid force on the particles as the serial run's", rank);
-    check(ref.coupling().last_report().particle_force.y > 0.1 * weight, "gas: the drag carries a good part of the weight", rank);
-    check(cp.exchanges() == ref.coupling().exchanges(), "gas: exchange count", rank);
+    check(all, name + ": every id gathered once", rank);
+    check(t.particles == static_cast<std::int64_t>(p.size()), name + ": particle count", rank);
+    check(rel(t.mass, mass) < 1e-14, name + ": mass", rank);
+    check(std::abs(t.contacts - contacts) <= std::max<std::int64_t>(1, contacts / 200), name + ": contact count", rank);
+    check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), name + ": momentum", rank);
+    check(rel(t.kinetic_energy, ref.kinetic_energy()) < 1e-7, name + ": kinetic energy", rank);
+    check(dx < tol_x, name + ": positions (max |dx| " + std::to_string(dx) + " m)", rank);
+    check(dp < 1e-8 * (pmax - pmin) && du < 1e-8 * umax, name + ": pressure and velocity fields as the serial run's", rank);
+    check(fr < 1e-8, name + ": the fluid force on the particles as the serial run's", rank);
+    check(ref.coupling().last_report().particle_force.y > 0.1 * weight, name + ": the drag carries a good part of the weight", rank);
+    check(cp.exchanges() == ref.coupling().exchanges(), name + ": exchange count", rank);
+    if constexpr (hot) {
+      const auto& pr = ref.particles();
+      const auto& Tr = pr.template get<field::Temperature>();
+      double e = 0, dT = 0, Tmin = Tr[0], Tmax = Tr[0], mT = 0, m = 0;
+      for (std::size_t i = 0; i < pr.size(); ++i) {
+        e += pr.mass[i] * c.mt[pr.material[i]].heat_capacity * Tr[i];
+        mT += pr.mass[i] * Tr[i];
+        m += pr.mass[i];
+        dT = std::max(dT, std::abs(T_dom[pr.id[i]] - Tr[i]));
+        Tmin = std::min(Tmin, Tr[i]);
+        Tmax = std::max(Tmax, Tr[i]);
+      }
+      const double q_ref = ref.coupling().last_report().heat_to_particles;
+      std::printf("  heat: mean T %.2f K (from about 320), T %.1f-%.1f K, max |dT| %.2e K, thermal energy %.2e, heat from the gas %.4e W (%.2e), "
+                  "CG iterations %d\n",
+                  mT / m, Tmin, Tmax, dT, rel(thermal, e), q_ref, rel(gas_heat, q_ref), ref.thermal().iterations());
+      check(mT / m > 325.0, name + ": the gas heated the bed (mean T " + std::to_string(mT / m) + " K)", rank);
+      check(dT < 1e-7 * (Tmax - Tmin), name + ": temperatures as the serial run's (max |dT| " + std::to_string(dT) + " K)",
+            rank);
+      check(rel(thermal, e) < 1e-10, name + ": thermal energy sum m c T as the serial run's", rank);
+      check(rel(gas_heat, q_ref) < 1e-8, name + ": heat from the gas as the serial run's", rank);
+    }
     if (world.size() == 1)
-      check(dx == 0.0 && dv == 0.0 && dp == 0.0 && du == 0.0 && bytes_per_exchange == 0.0, "gas: np1 bit for bit", rank);
+      check(dx == 0.0 && dv == 0.0 && dp == 0.0 && du == 0.0 && bytes_per_exchange == 0.0, name + ": np1 bit for bit", rank);
     if (world.size() > 1) {
-      check(ghosts > 0, "gas: ghosts exist", rank);
-      check(migrated > 0, "gas: particles migrated", rank);
-      check(bytes_per_exchange > 0.0, "gas: deposits reduced", rank);
+      check(ghosts > 0, name + ": ghosts exist", rank);
+      check(migrated > 0, name + ": particles migrated", rank);
+      check(bytes_per_exchange > 0.0, name + ": deposits reduced", rank);
     }
   }
-  check(disagree == 0, "gas: the ranks' gas replicas bit-identical after every exchange", rank);
-  check(unbalanced == 0, "gas: interphase momentum balance over the ranks (worst " + std::to_string(worst_balance) + ")",
+  check(disagree == 0, name + ": the ranks' gas replicas bit-identical after every exchange", rank);
+  check(unbalanced == 0, name + ": interphase momentum balance over the ranks (worst " + std::to_string(worst_balance) + ")",
         rank);
 }
 
@@ -537,6 +593,8 @@ int main(int argc, char** argv) {
       // the gas bed alone: LAYERS STEPS CUT (the timing of the coupling's share)
       compare_gas(argc > 2 ? std::atoi(argv[2]) : 12, argc > 3 ? std::atoi(argv[3]) : 3000,
                   argc > 4 ? std::atof(argv[4]) : 0.04, 1e-9, world);
+      compare_gas<test::GasHeatDem>(argc > 2 ? std::atoi(argv[2]) : 12, argc > 3 ? std::atoi(argv[3]) : 3000,
+                                    argc > 4 ? std::atof(argv[4]) : 0.04, 1e-9, world);
     } else if (argc >= 2 && std::string(argv[1]) == "--bench") {
       const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
       const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
@@ -557,18 +615,7 @@ int main(int argc, char** argv) {
       // iterations): by 3000 steps (the bed settled, 150 exchanges) |dx| ~ 2e-11 m, the gas fields
       // ~ 1e-10 of their range
       compare_gas(12, 3000, 0.04, 1e-9, world);
-      if (world.size() > 1) {  // gas with heat: refused, every rank alike (no rank left waiting)
-        const test::GasBed c(2);
-        using Hot = Solver<test::GasHeatDem>::coupling_type;
-        bool refused = false;
-        try {
-          const Hot hot(fluid::Cartesian<2>({8, 9}, c.s.box.lo, c.s.box.hi), c.gs, c.cs);
-          DomainSolver<test::GasHeatDem, MpiComm> d(world, c.mt, c.walls, c.s, hot, c.specs);
-        } catch (const ParameterError& e) {
-          refused = std::string(e.what()).find("'ranks'") != std::string::npos;
-        }
-        check(refused, "gas with heat: refused on more than one rank, naming 'ranks'", rank);
-      }
+      compare_gas<test::GasHeatDem>(12, 3000, 0.04, 1e-9, world);  // the slot's model: gas and heat
       restarts("bed", bed(9), 2000, 2000, low, world);
       restarts("periodic", periodic_gas(), 1500, 1500, {}, world);
       // the writer's cut had followed the bed down; the restart starts from equal slabs again
