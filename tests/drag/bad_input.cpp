@@ -40,6 +40,10 @@ TEST_CASE("validate names the bad parameter", "[drag][bad_input]") {
       {{0.05, 0.4, HUGE_VAL, 1.2, 1.8e-5}, "drag.slip"}, {{0.05, 0.4, 1.0, 0.0, 1.8e-5}, "drag.rho"},
       {{0.05, 0.4, 1.0, -1.2, 1.8e-5}, "drag.rho"}, {{0.05, 0.4, 1.0, 1.2, 0.0}, "drag.mu"},
       {{0.05, 0.4, 1.0, 1.2, -1e-5}, "drag.mu"},
+      // beyond the physical envelope, where d^2 or Re overflow a double
+      {{1e300, 0.4, 1.0, 1.2, 1.8e-5}, "drag.d"},  {{0.05, 1e-300, 1.0, 1.2, 1.8e-5}, "drag.eps"},
+      {{0.05, 0.4, 1e300, 1.2, 1.8e-5}, "drag.slip"}, {{0.05, 0.4, 1.0, 1e300, 1.8e-5}, "drag.rho"},
+      {{0.05, 0.4, 1.0, 1.2, 1e-300}, "drag.mu"},  {{0.05, 0.4, 1.0, 1.2, 1e300}, "drag.mu"},
   };
   for (const auto& c : cases) {
     INFO(c.name);
@@ -49,7 +53,14 @@ TEST_CASE("validate names the bad parameter", "[drag][bad_input]") {
     CHECK(parameter_of([&] { (void)checked_coefficient(Beetstra{}, c.in); }) == c.name);
   }
   CHECK_THROWS_WITH(validate(Input{0.05, 1.5, 1.0, 1.2, 1.8e-5}),
-                    Contains("'drag.eps' = 1.5") && Contains("allowed: (0, 1]"));
+                    Contains("'drag.eps' = 1.5") && Contains("allowed: [1e-06, 1]"));
+  // the envelope's corners give every law a finite K
+  for (const Input& in : {Input{1e-7, 1e-6, 1e4, 1e5, 1e-8}, Input{10.0, 1.0, 0.0, 1e-6, 1e5},
+                          Input{1e-7, 1.0, 1e4, 1e-6, 1e5}, Input{10.0, 1e-6, 1e4, 1e5, 1e-8}}) {
+    CHECK(std::isfinite(checked_coefficient(DiFelice{}, in)));
+    CHECK(std::isfinite(checked_coefficient(ErgunWenYu{}, in)));
+    CHECK(std::isfinite(checked_coefficient(Beetstra{}, in)));
+  }
   CHECK(checked_coefficient(Beetstra{}, good) == Beetstra{}.coefficient(good));
 }
 
@@ -61,4 +72,10 @@ TEST_CASE("terminal_velocity rejects bad input", "[drag][bad_input]") {
   CHECK(parameter_of([&] { (void)terminal_velocity(law, 0.01, 2500, 1.2, 0.0, 9.81); }) == "drag.mu");
   CHECK(parameter_of([&] { (void)terminal_velocity(law, 0.01, 1.0, 1.2, 1.8e-5, 9.81); }) == "drag.rho_p");
   CHECK(parameter_of([&] { (void)terminal_velocity(law, 0.01, 2500, 1.2, 1.8e-5, 0.0); }) == "drag.g");
+  // once an infinite Stokes start that halving never shrank: a hang, now refused
+  CHECK(parameter_of([&] { (void)terminal_velocity(law, 0.01, 1e300, 1.2, 1.8e-5, 9.81); }) == "drag.rho_p");
+  CHECK(parameter_of([&] { (void)terminal_velocity(law, 0.01, 2500, 1.2, 1.8e-5, 1e300); }) == "drag.g");
+  // the envelope's corners settle at a finite speed
+  CHECK(std::isfinite(terminal_velocity(DiFelice{}, 10.0, 1e5, 1e-6, 1e-8, 1e6)));
+  CHECK(std::isfinite(terminal_velocity(DiFelice{}, 1e-7, 1e5, 1e-6, 1e5, 1e-3)));
 }

@@ -482,10 +482,10 @@ TEST_CASE("fuzz: slot geometry, inlets, SlotStudy settings and charging patterns
     });
 }
 
-// Hidden ([.]): open finding. drag::validate and heat::validate accept any positive finite input,
-// and the correlations overflow to inf or NaN at absurd magnitudes (rho or mu = 1e300 or DBL_MAX,
-// d = 1e300); drag::terminal_velocity looped on one malformed input. Run it with "[kernels]".
-TEST_CASE("fuzz: drag, convection and porosity inputs, mismatched sizes", "[.][stiff][fuzz][kernels]") {
+// drag::validate and heat::validate bound their inputs to a physical envelope inside which every
+// correlation is finite (they once accepted any positive double, and rho or mu = 1e300 or d = 1e300
+// overflowed to inf or NaN); drag::terminal_velocity once looped on an infinite Stokes start.
+TEST_CASE("fuzz: drag, convection and porosity inputs, mismatched sizes", "[stiff][fuzz][kernels]") {
   Random rng(kSeed + 5);
   Tally t{"kernels"};
   for (int c = 0; c < 800; ++c)
@@ -500,8 +500,7 @@ TEST_CASE("fuzz: drag, convection and porosity inputs, mismatched sizes", "[.][s
       bool ok = std::isfinite(K) && K > 0 && std::isfinite(G) && G > 0;
       describe("d", in.d); describe("eps", in.eps); describe("slip", in.slip); describe("rho", in.rho);
       describe("mu", in.mu); describe("K", K); describe("G", G);
-      // drag::terminal_velocity is left out: a malformed input made it loop (not investigated yet)
-      if (false) {
+      {
         const double vt = drag::terminal_velocity(drag::DiFelice{}, in.d, pick(rng, 2500, 0.2), in.rho, in.mu,
                                                   pick(rng, 9.81, 0.2), in.eps);
         ok = ok && std::isfinite(vt) && vt >= 0;

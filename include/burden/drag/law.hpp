@@ -11,7 +11,9 @@
 // volume, and each particle sees f_d plus the pressure-gradient force -V_p grad p (added elsewhere).
 // Each law's header says how its published form was converted to K under model A.
 #pragma once
+#include <cmath>
 #include <concepts>
+#include <string>
 
 #include "../core/error.hpp"
 
@@ -41,19 +43,31 @@ concept DragLaw = std::copy_constructible<L> && requires(const L& law, const Inp
 
 /// Throws ParameterError ("drag.d", "drag.eps", ...) unless in is a valid Input. coefficient() is
 /// noexcept and on the hot path, so it checks nothing: check inputs from outside the library here.
+/// The envelope is physical, not the doubles': fines of 0.1 um to lumps of 10 m, void fractions
+/// down to 1e-6, slips to 10 km/s, any gas or liquid (rho 1e-6-1e5 kg/m^3, mu 1e-8-1e5 Pa s).
+/// Within it every law's K is finite (Re <= 1e18, eps^-4.4 <= 1e27); beyond it d^2 or Re
+/// overflow and K would be inf or NaN.
 inline void validate(const Input& in) {
-  require("drag.d", in.d, Range::positive(), "m");
-  require("drag.eps", in.eps, Range::left_open(0.0, 1.0));
-  require("drag.slip", in.slip, Range::non_negative(), "m/s");
-  require("drag.rho", in.rho, Range::positive(), "kg/m^3");
-  require("drag.mu", in.mu, Range::positive(), "Pa s");
+  require("drag.d", in.d, Range::closed(1e-7, 10.0), "m");
+  require("drag.eps", in.eps, Range::closed(1e-6, 1.0));
+  require("drag.slip", in.slip, Range::closed(0.0, 1e4), "m/s");
+  require("drag.rho", in.rho, Range::closed(1e-6, 1e5), "kg/m^3");
+  require("drag.mu", in.mu, Range::closed(1e-8, 1e5), "Pa s");
 }
 
-/// law.coefficient(in) after validate(in).
+/// law.coefficient(in) after validate(in); a K that still comes out non-finite or negative (a
+/// law's own defect) throws ParameterError naming the inputs rather than pass on.
 template <DragLaw L>
 double checked_coefficient(const L& law, const Input& in) {
   validate(in);
-  return law.coefficient(in);
+  const double K = law.coefficient(in);
+  if (!(K >= 0.0) || !std::isfinite(K))
+    throw ParameterError("drag inputs", "parameter 'drag inputs' (d " + std::to_string(in.d) + " m, eps " +
+                                            std::to_string(in.eps) + ", slip " + std::to_string(in.slip) +
+                                            " m/s, rho " + std::to_string(in.rho) + " kg/m^3, mu " +
+                                            std::to_string(in.mu) + " Pa s) give " + L::name + " the coefficient " +
+                                            std::to_string(K) + " kg/s; allowed: inputs with a finite K >= 0");
+  return K;
 }
 
 /// The drag force magnitude K slip, N (a convenience for tests and diagnostics).

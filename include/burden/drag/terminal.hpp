@@ -22,12 +22,15 @@ template <DragLaw L>
 double terminal_velocity(const L& law, double d, double rho_p, double rho_f, double mu, double g,
                          double eps = 1.0) {
   validate(Input{d, eps, 0.0, rho_f, mu});
-  require("drag.rho_p", rho_p, Range::open(rho_f, std::numeric_limits<double>::infinity()), "kg/m^3");
-  require("drag.g", g, Range::positive(), "m/s^2");
+  // physical bounds (osmium is 22,600 kg/m^3; a centrifuge reaches 1e6 m/s^2): beyond them the
+  // Stokes start overflows, and halving an infinite bracket never ends
+  require("drag.rho_p", rho_p, Range::left_open(rho_f, 1e5), "kg/m^3");
+  require("drag.g", g, Range::left_open(0.0, 1e6), "m/s^2");
   const double weight = (rho_p - rho_f) * (std::numbers::pi / 6.0) * d * d * d * g;
   const auto excess = [&](double v) { return law.coefficient(Input{d, eps, v, rho_f, mu}) * v - weight; };
 
   double hi = (rho_p - rho_f) * g * d * d / (18.0 * mu);  // Stokes
+  require("drag.terminal_velocity (Stokes start)", hi, Range::finite(), "m/s");
   double lo = 0.0;
   while (excess(hi) < 0.0) {
     lo = hi;
@@ -39,7 +42,7 @@ double terminal_velocity(const L& law, double d, double rho_p, double rho_f, dou
     const double half = 0.5 * hi;
     if (excess(half) < 0.0) lo = half;
     else hi = half;
-    if (!(hi > 0.0)) return 0.0;
+    if (!(hi > 0.0) || !std::isfinite(excess(hi))) return 0.0;  // no root above 0 a double can hold
   }
   while (hi - lo > 1e-13 * hi) {
     const double mid = 0.5 * (lo + hi);

@@ -100,14 +100,16 @@ struct Gunn {
 
 /// Throws ParameterError ("convection.d", ...) unless in is valid. nusselt() and conductance() are
 /// noexcept and check nothing: check inputs from outside the library here.
+/// The envelope of drag::validate (inside it Re and every Nusselt law stay finite), and a fluid
+/// conductivity of 1e-6-1e4 W/(m K), Prandtl 1e-6-1e6 (liquid metals to oils).
 inline void validate(const ConvectionInput& in) {
-  require("convection.d", in.d, Range::positive(), "m");
-  require("convection.eps", in.eps, Range::left_open(0.0, 1.0));
-  require("convection.slip", in.slip, Range::non_negative(), "m/s");
-  require("convection.rho", in.rho, Range::positive(), "kg/m^3");
-  require("convection.mu", in.mu, Range::positive(), "Pa s");
-  require("convection.k_f", in.k_f, Range::positive(), "W/(m K)");
-  require("convection.pr", in.pr, Range::positive());
+  require("convection.d", in.d, Range::closed(1e-7, 10.0), "m");
+  require("convection.eps", in.eps, Range::closed(1e-6, 1.0));
+  require("convection.slip", in.slip, Range::closed(0.0, 1e4), "m/s");
+  require("convection.rho", in.rho, Range::closed(1e-6, 1e5), "kg/m^3");
+  require("convection.mu", in.mu, Range::closed(1e-8, 1e5), "Pa s");
+  require("convection.k_f", in.k_f, Range::closed(1e-6, 1e4), "W/(m K)");
+  require("convection.pr", in.pr, Range::closed(1e-6, 1e6));
 }
 
 }  // namespace burden::heat
