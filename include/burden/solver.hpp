@@ -343,9 +343,11 @@ class Solver {
   }
   /// Restarts of a decomposed run (DomainSolver::load): this rank's solver continues `whole`'s run
   /// (a serial solver that read the checkpoint of the whole domain) under the rank's `settings`:
-  /// whole's clock (time, step, next id, skin, dt) and counters. The particles are the caller's
-  /// (with the checkpoint's forces for the first half kick); the lists start empty and are built
-  /// at the first step, which restores the histories carried in (carry_history).
+  /// whole's clock (time, step, next id, skin, dt) and counters; with gas whole's gas and coupling
+  /// (the caller drops what it holds per particle slot), with heat its thermal engine (the caller
+  /// keeps the contact ages of its pairs) and the heat capacities. The particles are the caller's
+  /// (with the checkpoint's forces, fluid forces and gas heat for the first half kick); the lists
+  /// start empty and are built at the first step, which restores the histories carried in.
   void resume_from(const Solver& whole, const Settings& settings) {
     settings_ = settings;
     settings_.dt = whole.settings_.dt;
@@ -357,6 +359,11 @@ class Solver {
     stats_ = whole.stats_;
     dt_report_ = whole.dt_report_;
     prepared_ = whole.prepared_;
+    if constexpr (has_gas) coupling_ = whole.coupling_;
+    if constexpr (has_heat) {
+      thermal_ = whole.thermal_;
+      heat_capacity_ = whole.heat_capacity_;  // loaded prepared: as Solver::load derives them
+    }
     dirty_ = true;
     lists_ = {};
     good_.reset();

@@ -334,6 +334,18 @@ class Coupling {
     own.put(s_.interval, last_, offset_, cells_, solid_, K_, G_eff_, reaction_, total_seconds_, total_gas_seconds_,
             exchanges_);
   }
+  /// Checkpoints across rank counts (parallel/domain.hpp): what the coupling holds per particle
+  /// slot (cell weights, K, G_eff) is read by reports only until the next exchange recomputes it,
+  /// and a slot's particle changes with every migration, so it is dropped, not gathered; the
+  /// cells' reaction becomes `reaction` (the whole domain's on rank 0, zero on the others, so
+  /// that its sum over ranks is the domain's). Gas, solid volume, report and counters are kept.
+  void drop_particle_weights(std::vector<Vec3> reaction) {
+    offset_.assign(1, 0);
+    cells_.clear();
+    K_.clear();
+    G_eff_.clear();
+    reaction_ = std::move(reaction);
+  }
   template <class In>
   void load(In& gas, In& own) {
     gas_.load(gas);

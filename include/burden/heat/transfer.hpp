@@ -200,6 +200,12 @@ class Engine {
     for (const CarriedAge& c : in) ages_.try_emplace(c.key, ContactAge{c.age, c.t_c, c.g_coll, sweep_});
   }
 
+  /// Checkpoints across rank counts (parallel/domain.hpp): these ages replace every one held.
+  void set_ages(const std::vector<CarriedAge>& in) {
+    ages_.clear();
+    carry_ages(in);
+  }
+
   /// Check the materials' thermal data before a run.
   void check(const MaterialTable& m) const {
     for (std::size_t k = 0; k < m.size(); ++k) m[k].validate("material '" + m[k].name + "'");

@@ -287,7 +287,6 @@ class DomainSolver {
       agree(e, path);
       return bytes;
     }
-    refuse_gas_and_heat(path);
     const auto& p = solver_.particles();
     const auto& lists = solver_.neighbors();
     const std::size_t no = owned();
@@ -314,6 +313,24 @@ class DomainSolver {
     std::erase_if(pairs, [&](const Entry& x) { return !std::binary_search(ids.begin(), ids.end(), x.first.first); });
     pack_entries(pairs, mine);
     pack_entries(walls, mine);
+    // heat: the contact ages, an owned-ghost pair's (on both ranks) from the rank owning its lower id
+    if constexpr (solver_type::has_heat) {
+      auto ages = solver_.thermal().ages_of([&](std::uint64_t id) { return std::binary_search(ids.begin(), ids.end(), id); });
+      std::erase_if(ages, [&](const heat::CarriedAge& a) { return !std::binary_search(ids.begin(), ids.end(), a.key >> 32); });
+      Writer wa(mine);
+      wa.put(static_cast<std::uint64_t>(ages.size()));
+      for (const heat::CarriedAge& a : ages) wa.put(a);
+    }
+    // gas: the replica is the same on every rank; the cells' reaction is each rank's share
+    [[maybe_unused]] std::vector<Vec3> reaction;
+    if constexpr (solver_type::has_gas) {
+      reaction = solver_.coupling().reaction();
+      std::vector<double> v(3 * reaction.size());
+      for (std::size_t c = 0; c < reaction.size(); ++c)
+        for (int a = 0; a < 3; ++a) v[3 * c + a] = reaction[c][a];
+      comm_.sum_in_place(v);
+      for (std::size_t c = 0; c < reaction.size(); ++c) reaction[c] = {v[3 * c], v[3 * c + 1], v[3 * c + 2]};
+    }
     const std::vector<Buffer> parts = comm_.gather(mine);
     if (comm_.rank() == 0) {
       try {
@@ -321,6 +338,7 @@ class DomainSolver {
         std::vector<Vec3> x_build;
         pairs.clear();
         walls.clear();
+        [[maybe_unused]] std::vector<heat::CarriedAge> ages;
         for (const Buffer& b : parts) {
           Reader r(b);
           const auto m = r.template get<std::uint64_t>();
@@ -330,6 +348,10 @@ class DomainSolver {
           }
           unpack_entries(r, pairs);
           unpack_entries(r, walls);
+          if constexpr (solver_type::has_heat) {
+            const auto na = r.template get<std::uint64_t>();
+            for (std::uint64_t k = 0; k < na; ++k) ages.push_back(r.template get<heat::CarriedAge>());
+          }
         }
         std::vector<std::uint32_t> order(all.size());
         for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
@@ -339,6 +361,9 @@ class DomainSolver {
         for (std::size_t k = 0; k < order.size(); ++k) xs[k] = x_build[order[k]];
         solver_type whole = solver_;  // the scene, law and clock; the rest is replaced
         whole.assemble(global_, std::move(all), xs, std::move(pairs), std::move(walls), st);
+        // rank 0's gas replica, report and counters are the domain's; its slots are not
+        if constexpr (solver_type::has_gas) whole.coupling().drop_particle_weights(std::move(reaction));
+        if constexpr (solver_type::has_heat) whole.thermal().set_ages(ages);  // rates, totals, counters: rank 0's, global
         bytes = io::save_checkpoint(path, whole, extra, hook);
       } catch (...) {
         e = std::current_exception();
@@ -447,17 +472,6 @@ class DomainSolver {
     throw CheckpointError(path, m.substr(0, cut), m.substr(cut + 1) + " (on rank " + std::to_string(first) + ")");
   }
 
-  /// The gas's per-particle cell weights and per-cell sums, and the heat engine's counters and
-  /// contact ages, are not gathered or split yet (docs/scaling.md says what must be added): on
-  /// more than one rank a model with gas or heat is refused rather than half restored. Every rank
-  /// throws alike, with no communication.
-  static void refuse_gas_and_heat(const std::string& path) {
-    if constexpr (solver_type::has_gas || solver_type::has_heat)
-      throw CheckpointError(path, solver_type::has_gas ? "gas" : "heat",
-                            "a checkpoint of more than one rank holds the DEM state only so far; "
-                            "this model has gas or heat (save and load it on one rank)");
-  }
-
   /// A serial Solver of the whole scene (the global box), as a serial restart would build it.
   solver_type whole_scene() const {
     if constexpr (solver_type::has_gas)
@@ -484,13 +498,13 @@ class DomainSolver {
     Buffer owned;  ///< the particle records this slab owns
     std::uint64_t count = 0;
     std::vector<Entry> pairs, walls;
+    std::vector<heat::CarriedAge> ages;  ///< heat: the contact ages of the same pairs
   };
 
   /// The checkpoint read whole, then this rank's share picked: the particles its slab owns, and
   /// the histories of every pair with a particle within a ghost depth and a skin of the slab (its
   /// ghosts-to-be, and whatever the first step's drift carries across a cut).
   Share read_share(const io::CheckpointReader& r) {
-    refuse_gas_and_heat(r.path());
     Share sh;
     sh.whole.emplace(whole_scene());
     solver_type& whole = *sh.whole;
@@ -529,6 +543,8 @@ class DomainSolver {
     const auto& ids = wl.build_ids();
     histories_of(wl, ids, [&](std::size_t k) { return std::binary_search(near.begin(), near.end(), ids[k]); },
                  sh.pairs, sh.walls);
+    if constexpr (solver_type::has_heat)
+      sh.ages = whole.thermal().ages_of([&](std::uint64_t id) { return std::binary_search(near.begin(), near.end(), id); });
     return sh;
   }
 
@@ -546,6 +562,13 @@ class DomainSolver {
     }
     solver_.resume_from(*sh.whole, sh.settings);
     sh.whole.reset();
+    // gas: the replica, report and counters are the file's; the per-slot weights go (recomputed at
+    // the next exchange) and rank 0 holds the domain's reaction, so that its sum over ranks is
+    if constexpr (solver_type::has_gas) {
+      const auto& rc = solver_.coupling().reaction();
+      solver_.coupling().drop_particle_weights(comm_.rank() == 0 ? rc : std::vector<Vec3>(rc.size()));
+    }
+    if constexpr (solver_type::has_heat) solver_.thermal().set_ages(sh.ages);
     solver_.set_ghost_begin(p.size());
     for (auto& s : send_) s.clear();
     ghost_from_[0] = ghost_from_[1] = p.size();
