@@ -503,6 +503,197 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
   }
 }
 
+// ---------------------------------------------------------------- restarts with gas and heat
+
+/// The gas+heat scene with collisional conduction too: contact ages in the checkpoint.
+struct GasHeatAgesDem : test::GasDem {
+  using heat = heat::Transfer<heat::NusseltThesis, heat::StaticConduction, heat::CollisionalConduction, heat::Radiation>;
+};
+
+/// A gas run's state for the restart comparisons, on rank 0: every particle (by id) and its
+/// temperature, the gas fields, the thermal energy and the engine's counters.
+struct GasState {
+  std::vector<GatheredParticle> g;
+  std::vector<double> T, pressure, u;
+  double thermal = 0, booked = 0;
+  std::uint64_t step = 0, exchanges = 0, ages = 0;
+};
+
+template <class M>
+GasState gas_state(const DomainSolver<M, MpiComm>& d, std::size_t n, const MpiComm& world) {
+  GasState st;
+  st.g = d.gather();
+  st.step = d.local().step_count();
+  st.exchanges = d.local().coupling().exchanges();
+  st.pressure = d.local().gas().pressure();
+  for (int a = 0; a < 2; ++a)
+    for (double v : d.local().gas().face_velocity(a)) st.u.push_back(v);
+  if constexpr (Solver<M>::has_heat) {
+    st.T = gather_temperatures(d, n, world);
+    st.thermal = d.thermal_energy();
+    st.booked = d.heat_rates().convection;
+    // each owned-ghost pair's age lives on both ranks: counted on the rank owning the lower id
+    const auto& p = d.local().particles();
+    std::vector<std::uint64_t> ids(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(d.owned()));
+    std::sort(ids.begin(), ids.end());
+    auto in = [&](std::uint64_t id) { return std::binary_search(ids.begin(), ids.end(), id); };
+    std::int64_t k = 0;
+    for (const auto& a : d.local().thermal().ages_of(in)) k += in(a.key >> 32);
+    st.ages = static_cast<std::uint64_t>(world.sum(k));
+  }
+  return st;
+}
+
+template <class M>
+GasState gas_state(const Solver<M>& s) {
+  GasState st;
+  const auto& p = s.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) st.g.push_back({p.id[i], s.settings().box.wrap(p.x[i]), p.v[i], p.w[i]});
+  std::sort(st.g.begin(), st.g.end(), [](auto& a, auto& b) { return a.id < b.id; });
+  st.step = s.step_count();
+  st.exchanges = s.coupling().exchanges();
+  st.pressure = s.gas().pressure();
+  for (int a = 0; a < 2; ++a)
+    for (double v : s.gas().face_velocity(a)) st.u.push_back(v);
+  if constexpr (Solver<M>::has_heat) {
+    st.T.assign(p.size(), NAN);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double T = p.template get<field::Temperature>()[i];
+      st.T.at(p.id[i]) = T;
+      st.thermal += p.mass[i] * s.materials()[p.material[i]].heat_capacity * T;
+    }
+    st.booked = s.thermal().rates().convection;
+    st.ages = s.thermal().ages_of([](std::uint64_t) { return true; }).size();
+  }
+  return st;
+}
+
+/// A gas restart against the uninterrupted run, on rank 0: positions and velocities within tol
+/// (0: bit for bit), the gas pressure and face velocities, temperatures, thermal energy. Prints
+/// the differences; returns the largest |dx|.
+void compare_gas_restart(const std::string& what, const GasState& a, const GasState& ref, const Box& box, double tol,
+                         int rank) {
+  if (rank != 0) return;
+  bool all = a.g.size() == ref.g.size() && a.T.size() == ref.T.size() && a.pressure.size() == ref.pressure.size() &&
+             a.u.size() == ref.u.size();
+  double dx = 0, dv = 0, dT = 0, dp = 0, du = 0, prange = 0, umax = 0, Trange = 0;
+  for (std::size_t k = 0; all && k < a.g.size(); ++k) {
+    all = a.g[k].id == ref.g[k].id;
+    dx = std::max(dx, norm(box.separation(a.g[k].x, ref.g[k].x)));
+    dv = std::max(dv, norm(a.g[k].v - ref.g[k].v));
+  }
+  if (all && !ref.T.empty()) {
+    const auto [lo, hi] = std::minmax_element(ref.T.begin(), ref.T.end());
+    Trange = *hi - *lo;
+    for (std::size_t k = 0; k < a.T.size(); ++k) dT = std::max(dT, std::abs(a.T[k] - ref.T[k]));
+  }
+  if (all) {
+    const auto [lo, hi] = std::minmax_element(ref.pressure.begin(), ref.pressure.end());
+    prange = *hi - *lo;
+    for (std::size_t k = 0; k < a.pressure.size(); ++k) dp = std::max(dp, std::abs(a.pressure[k] - ref.pressure[k]));
+    for (std::size_t k = 0; k < a.u.size(); ++k) {
+      umax = std::max(umax, std::abs(ref.u[k]));
+      du = std::max(du, std::abs(a.u[k] - ref.u[k]));
+    }
+  }
+  const double dE = ref.T.empty() ? 0.0 : rel(a.thermal, ref.thermal), dq = ref.T.empty() ? 0.0 : rel(a.booked, ref.booked);
+  std::printf("  %s: max |dx| %.2e m, |dv| %.2e m/s; |dp| %.2e Pa (range %.2e), |du| %.2e m/s (max %.2e)", what.c_str(), dx,
+              dv, dp, prange, du, umax);
+  if (!ref.T.empty())
+    std::printf("; |dT| %.2e K (range %.1f), thermal energy %.1e, convection rate %.1e, contact ages %llu/%llu", dT,
+                Trange, dE, dq, (unsigned long long)a.ages, (unsigned long long)ref.ages);
+  std::printf("\n");
+  check(all, what + ": the same ids and fields", rank);
+  check(a.step == ref.step && a.exchanges == ref.exchanges, what + ": step and exchange counts", rank);
+  if (tol == 0.0) {
+    check(dx == 0 && dv == 0 && dp == 0 && du == 0 && dT == 0 && dE == 0 && a.ages == ref.ages, what + ": bit for bit", rank);
+    return;
+  }
+  check(dx < tol && dv < 1e3 * tol, what + ": positions and velocities (|dx| < " + std::to_string(tol) + " m)", rank);
+  check(dp < 1e-8 * prange && du < 1e-8 * umax, what + ": gas pressure and velocity fields", rank);
+  if (!ref.T.empty()) {
+    check(dT < 1e-7 * Trange && dE < 1e-10 && dq < 1e-8, what + ": temperatures, thermal energy, convection", rank);
+    check(a.ages == ref.ages, what + ": as many contact ages", rank);
+  }
+}
+
+/// Issue 7's restarts with gas (and heat): the gas bed saved after n steps (between two coupling
+/// steps: the held fluid forces and gas heat travel with the particles) and continued m more,
+/// against restarts on this rank count, in a serial Solver from the DomainSolver's file, and in a
+/// DomainSolver from a serial Solver's file.
+template <class M>
+void restarts_gas(const std::string& name, int layers, int n, int m, double cut, const MpiComm& world) {
+  const int rank = world.rank(), np = world.size();
+  const std::string file = "mpi_ck_" + name + "_np" + std::to_string(np) + ".bin";
+  const std::string serial_file = "mpi_ck_" + name + "_serial_np" + std::to_string(np) + ".bin";
+  const double tol = np == 1 ? 0.0 : 1e-9;
+  test::GasBed c(layers);
+  if constexpr (Solver<M>::has_heat) c.make_hot();
+  DomainOptions opt;
+  if (np == 2) opt.cuts = {0.0, cut, c.s.box.hi.y};
+  const std::size_t count = c.specs.size();
+  GasState ref;
+  {
+    DomainSolver<M, MpiComm> dom(world, c.mt, c.walls, c.s, c.template coupling<M>(), c.specs, opt);
+    dom.run(static_cast<std::uint64_t>(n));
+    auto t0 = std::chrono::steady_clock::now();
+    const std::size_t bytes = dom.save(file);
+    const double write_s = world.max(seconds_since(t0));
+    dom.run(static_cast<std::uint64_t>(m));
+    ref = gas_state(dom, count, world);
+    DomainSolver<M, MpiComm> again(world, c.mt, c.walls, c.s, c.template coupling<M>(), {}, opt);
+    t0 = std::chrono::steady_clock::now();
+    again.load(file);
+    const double read_s = world.max(seconds_since(t0));
+    if (rank == 0)
+      std::printf("%s restarts: ranks %d, %zu particles, %d + %d steps; checkpoint %zu bytes, write %.1f ms, read %.1f ms\n",
+                  name.c_str(), np, count, n, m, bytes, 1e3 * write_s, 1e3 * read_s);
+    again.run(static_cast<std::uint64_t>(m));
+    compare_gas_restart(std::to_string(np) + " ranks -> " + std::to_string(np), gas_state(again, count, world), ref, c.s.box,
+                        tol, rank);
+    check(again.gas_replicas_agree(), name + ": the restart's gas replicas bit-identical", rank);
+  }
+  if (rank == 0) {
+    Solver<M> s(c.mt, c.walls, c.s, c.template coupling<M>());
+    io::load_checkpoint(file, s);
+    s.run(static_cast<std::uint64_t>(m));
+    compare_gas_restart(std::to_string(np) + " ranks -> serial Solver", gas_state(s), ref, c.s.box, tol, rank);
+  }
+  GasState sref;
+  if (rank == 0) {
+    Solver<M> s(c.mt, c.walls, c.s, c.template coupling<M>());
+    for (const auto& sp : c.specs) s.add_particle(sp);
+    s.run(static_cast<std::uint64_t>(n));
+    io::save_checkpoint(serial_file, s);
+    s.run(static_cast<std::uint64_t>(m));
+    sref = gas_state(s);
+  }
+  {
+    DomainSolver<M, MpiComm> dom(world, c.mt, c.walls, c.s, c.template coupling<M>(), {}, opt);
+    dom.load(serial_file);
+    dom.run(static_cast<std::uint64_t>(m));
+    compare_gas_restart("serial Solver -> " + std::to_string(np) + " ranks", gas_state(dom, count, world), sref, c.s.box, tol,
+                        rank);
+  }
+  if (rank == 0) {
+    // the same sections as the serial Solver's file; the same sizes but the coupling's, which on
+    // more than one rank holds no per-particle cell weights (recomputed at the next exchange)
+    const io::CheckpointReader a(file), b(serial_file);
+    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size();
+    std::size_t weights = 0;
+    for (std::size_t k = 0; same && k < a.sections().size(); ++k) {
+      same = a.sections()[k].name == b.sections()[k].name;
+      if (a.sections()[k].name == "coupling" && np > 1) weights = b.sections()[k].size - a.sections()[k].size;
+      else same = same && a.sections()[k].size == b.sections()[k].size;
+    }
+    std::printf("  file: %zu sections as the serial Solver's; the coupling's per-particle weights left out: %zu bytes\n",
+                a.sections().size(), weights);
+    check(same, name + ": the DomainSolver's file has the serial Solver's sections and sizes", rank);
+    std::remove(file.c_str());
+    std::remove(serial_file.c_str());
+  }
+}
+
 /// Files that must be refused on every rank, and no rank left waiting: one missing (only rank 0
 /// reads it), one corrupted, one of another scene; a write into a missing folder fails everywhere.
 void refusals(const Scene& c, const DomainOptions& opt, const MpiComm& world) {
@@ -623,6 +814,10 @@ int main(int argc, char** argv) {
       DomainOptions mid;
       if (world.size() == 2) mid.cuts = {0.0, 0.06, 0.12};
       restarts("crossing", crossing(), 20, 200, mid, world);
+      // gas, and gas with heat (and contact ages): saved between two coupling steps
+      restarts_gas<test::GasDem>("gas", 6, 410, 390, 0.04, world);
+      restarts_gas<test::GasHeatDem>("gas+heat", 6, 410, 390, 0.04, world);
+      restarts_gas<GasHeatAgesDem>("gas+heat+ages", 6, 410, 390, 0.04, world);
       refusals(bed(9), low, world);
     }
   } catch (const std::exception& e) {
