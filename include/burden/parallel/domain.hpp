@@ -41,10 +41,15 @@
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
 // Checkpoints: save() writes the serial checkpoint of the whole domain (gathered on rank 0 in id
 // order, histories keyed by id pair), which load() restarts on any rank count, as does a serial
-// Solver; the slabs are the loading options', and the lists are rebuilt at the first step.
+// Solver; the slabs are the loading options', and the lists are rebuilt at the first step. With
+// gas: rank 0's replica, report and counters, the cells' reaction summed over ranks; the
+// coupling's per-slot cell weights are left out (the next exchange recomputes them; the held
+// fluid force and gas heat travel as particle arrays). With heat: rank 0's counters and booked
+// heat (already global), the contact ages one per pair (from the rank owning the lower id), kept
+// at load for the pairs near each slab, like the histories.
 // Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
-// pressure solve), gas and heat in checkpoints of more than one rank, adding or
-// removing particles during a parallel run, OpenMP determinism across rank counts.
+// pressure solve), adding or removing particles during a parallel run, OpenMP determinism across
+// rank counts.
 #pragma once
 #include <algorithm>
 #include <cmath>
