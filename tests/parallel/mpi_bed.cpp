@@ -18,7 +18,10 @@
 //                Solver's file (bit for bit on one rank, to round-off on two); files missing,
 //                corrupted or of another scene refused on every rank without a hang; with the
 //                balancer on, the restart cuts as its own options say; two spheres in sticking
-//                contact crossing the cut at the restart's first step keep their history.
+//                contact crossing the cut at the restart's first step keep their history; the
+//                gas bed with gas, with gas and heat, and with contact ages too, saved between
+//                two coupling steps, restarted the same three ways (gas fields, temperatures,
+//                thermal energy and ages compared too).
 // `test_parallel_mpi --bench LAYERS STEPS SIDE` instead times a bigger bed and prints the
 // communication share; `--omp LAYERS THREADS STEPS` compares a bed big enough for the threaded
 // pair loop inside each rank (built with burden::openmp).
@@ -609,7 +612,9 @@ void compare_gas_restart(const std::string& what, const GasState& a, const GasSt
     check(dx == 0 && dv == 0 && dp == 0 && du == 0 && dT == 0 && dE == 0 && a.ages == ref.ages, what + ": bit for bit", rank);
     return;
   }
-  check(dx < tol && dv < 1e3 * tol, what + ": positions and velocities (|dx| < " + std::to_string(tol) + " m)", rank);
+  char lim[64];
+  std::snprintf(lim, sizeof lim, " (|dx| < %.0e m, |dv| < %.0e m/s)", tol, 1e3 * tol);
+  check(dx < tol && dv < 1e3 * tol, what + ": positions and velocities" + lim, rank);
   check(dp < 1e-8 * prange && du < 1e-8 * umax, what + ": gas pressure and velocity fields", rank);
   if (!ref.T.empty()) {
     check(dT < 1e-7 * Trange && dE < 1e-10 && dq < 1e-8, what + ": temperatures, thermal energy, convection", rank);
@@ -651,6 +656,11 @@ void restarts_gas(const std::string& name, int layers, int n, int m, double cut,
     again.run(static_cast<std::uint64_t>(m));
     compare_gas_restart(std::to_string(np) + " ranks -> " + std::to_string(np), gas_state(again, count, world), ref, c.s.box,
                         tol, rank);
+    // the cut runs through the bed: pairs across it (ghosts), particles crossing it after the restart
+    const auto ghosts = world.sum(static_cast<std::int64_t>(again.ghosts()));
+    const auto migrated = world.sum(static_cast<std::int64_t>(again.migrated()));
+    if (rank == 0 && np > 1) std::printf("  the restart: ghosts %lld, migrated %lld\n", (long long)ghosts, (long long)migrated);
+    if (np > 1) check(ghosts > 0 && migrated > 0, name + ": the restart has ghosts and migrants", rank);
     check(again.gas_replicas_agree(), name + ": the restart's gas replicas bit-identical", rank);
   }
   if (rank == 0) {
