@@ -306,6 +306,10 @@ class Solver {
   /// Called each step after the drift with whether this rank's lists need a rebuild; returns
   /// whether to rebuild (the driver makes the ranks agree and exchanges particles in between).
   void set_exchange(std::function<bool(bool)> fn) { exchange_ = std::move(fn); }
+  /// The id the next add_particle gives, and setting it back: a collective add
+  /// (DomainSolver::add) that one rank refused undoes every rank's additions, ids included.
+  std::uint64_t next_id() const noexcept { return next_id_; }
+  void set_next_id(std::uint64_t id) noexcept { next_id_ = id; }
   /// With gas: the reductions that make each coupling step the whole domain's while this rank
   /// maps only its owned particles (fluid::SplitRanks; the mesh is replicated on every rank).
   void set_reduce_cells(fluid::SplitRanks ranks) requires(has_gas) { ranks_ = std::move(ranks); }

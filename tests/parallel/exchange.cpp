@@ -183,6 +183,48 @@ TEST_CASE("domain solver over SerialComm is the plain Solver, bit for bit") {
   CHECK(same == p.size());
 }
 
+TEST_CASE("domain solver over SerialComm: remove_if and add are the plain Solver's, bit for bit") {
+  Bed bed;
+  Solver<Dem> ref(bed.mt, bed.walls, bed.s);
+  for (const auto& s : bed.specs) ref.add_particle(s);
+  DomainSolver<Dem> dom(SerialComm{}, bed.mt, bed.walls, bed.s, bed.specs);
+  auto low = [](const auto& p, std::size_t i) { return p.x[i].y < 0.012; };
+  auto top = [](std::int64_t n) {
+    std::vector<ParticleSpec> s;
+    for (int k = 0; k < n; ++k)
+      s.push_back({{0.007 + 0.0133 * (k % 6), 0.19 - 0.011 * (k / 36), 0.007 + 0.0133 * (k / 6 % 6)}, 0.0045});
+    return s;
+  };
+  std::int64_t removed = 0;
+  for (int c = 0; c < 3; ++c) {
+    ref.run(300);
+    dom.run(300);
+    const auto& rp = ref.particles();
+    const auto k = static_cast<std::int64_t>(ref.remove_if([&](std::size_t i) { return low(rp, i); }));
+    CHECK(dom.remove_if(low) == k);
+    std::vector<std::uint64_t> ids;
+    for (const auto& s : top(k)) ids.push_back(ref.add_particle(s));
+    CHECK(dom.add(top(k)) == ids);
+    removed += k;
+  }
+  ref.run(300);
+  dom.run(300);
+  CHECK(removed > 0);
+  const Totals t = dom.totals();
+  CHECK(t.particles == static_cast<std::int64_t>(ref.size()));
+  CHECK(t.kinetic_energy == ref.kinetic_energy());
+  const auto& p = ref.particles();
+  const auto& q = dom.local().particles();
+  REQUIRE(q.size() == p.size());
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) same += q.id[i] == p.id[i] && q.x[i] == p.x[i] && q.v[i] == p.v[i];
+  CHECK(same == p.size());
+  // a refusal is the plain Solver's too: an added sphere far smaller than any present needs a
+  // shorter dt than this one, and is refused before anything changes
+  CHECK_THROWS_AS(dom.add({ParticleSpec{{0.04, 0.19, 0.04}, 1e-5}}), UnstableTimeStepError);
+  CHECK(dom.owned() == p.size());
+}
+
 TEST_CASE("domain solver over SerialComm with gas is the plain gas Solver, bit for bit") {
   // one rank takes the coupling's serial path (no reduction, every particle mapped): the same
   // particles, the same gas fields, the same coupling report, bit for bit

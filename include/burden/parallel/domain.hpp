@@ -51,7 +51,9 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -69,11 +71,13 @@ struct DomainOptions {
   int balance_every = 0;     ///< rebalance at the first rebuild after this many steps (0: never)
   int balance_bins = 512;    ///< histogram bins along the axis for the balancer
   std::vector<double> cuts;  ///< initial cuts (ranks + 1); empty: equal slabs
+  double max_radius = 0;     ///< m: the largest sphere add() may bring (0: the scene's largest); sizes the ghosts
 
   void validate() const {
     require("DomainOptions.axis", axis, Range::closed(0, 2));
     require("DomainOptions.balance_every", balance_every, Range::closed(0, 1e9));
     require("DomainOptions.balance_bins", balance_bins, Range::closed(1, 1e7));
+    require("DomainOptions.max_radius", max_radius, Range::non_negative(), "m");
   }
 };
 
@@ -161,6 +165,91 @@ class DomainSolver {
   void step() { solver_.step(); }
   void run(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n; ++k) solver_.step();
+  }
+
+  // ---- adding and removing particles during a run (charging, discharge; docs/scaling.md) ----
+
+  /// Remove every owned particle for which pred(particles, slot) is true, on every rank (a
+  /// collective call, between steps); returns how many went over all ranks (every rank gets it).
+  /// pred sees this rank's store, owned slots only (id, x, v, radius, material...): the same ids
+  /// as a serial Solver's remove_if with the same test. The ghosts are rebuilt on every rank (a
+  /// removed particle lingers as nobody's ghost), and the lists at the next step, as a serial run
+  /// rebuilds after a removal; the removed particles' histories go with that build.
+  template <class Pred>
+  std::int64_t remove_if(Pred&& pred) {
+    auto& p = solver_.particles();
+    const auto& cp = p;
+    if (comm_.size() == 1)  // the plain Solver's
+      return static_cast<std::int64_t>(solver_.remove_if([&](std::size_t i) { return pred(cp, i); }));
+    truncate(p, owned());  // the ghosts go first: pred sees owned particles only
+    std::exception_ptr e;
+    std::size_t k = 0;
+    try {
+      k = solver_.remove_if([&](std::size_t i) { return pred(cp, i); });
+    } catch (...) {
+      e = std::current_exception();
+    }
+    solver_.set_ghost_begin(p.size());
+    build_ghosts();  // collective: also after a throw, so no rank is left waiting
+    agree_refusal(e);
+    return comm_.sum(static_cast<std::int64_t>(k));
+  }
+
+  /// Add `specs` (every rank passes the same list; a collective call, between steps): each is
+  /// kept by the rank whose slab holds it, with the id a serial Solver's add_particle would give
+  /// (the next ids in list order); returns them. A particle that one rank refuses (outside the
+  /// box along the cut axis, a bad radius, an unstable dt for a new size: each rank checks
+  /// against the sizes it holds) is refused by all: every rank throws (the refusing rank its own
+  /// exception, the others the same type naming that rank) and nothing of the list is added. With
+  /// one rank it is the plain Solver's add_particle in order (a refusal keeps those before it).
+  std::vector<std::uint64_t> add(const std::vector<ParticleSpec>& specs) {
+    std::vector<std::uint64_t> ids;
+    ids.reserve(specs.size());
+    if (comm_.size() == 1) {
+      for (const ParticleSpec& s : specs) ids.push_back(solver_.add_particle(s));
+      return ids;
+    }
+    auto& p = solver_.particles();
+    const std::size_t no = owned();
+    const std::uint64_t id0 = solver_.next_id();
+    const int me = comm_.rank(), ax = opt_.axis;
+    const Box& lb = solver_.settings().box;
+    truncate(p, no);  // the new particles follow the owned ones; the ghosts are rebuilt below
+    solver_.set_ghost_begin(std::numeric_limits<std::size_t>::max());
+    // as the constructor: every rank adds every spec (the ids are the serial run's) and keeps its own;
+    // another rank's is added at a point inside this rank's box, so every rank checks it
+    std::vector<char> mine(specs.size(), 0);
+    std::exception_ptr e;
+    try {
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        const ParticleSpec& s = specs[k];
+        ParticleSpec t = s;
+        if (!periodic() && !(s.x[ax] >= global_.box.lo[ax] && s.x[ax] <= global_.box.hi[ax]))
+          require("particle.x along the decomposition axis", s.x[ax],
+                  Range::closed(global_.box.lo[ax], global_.box.hi[ax]), "m");
+        // a larger sphere would reach past the ghost layers (DomainOptions::max_radius sizes them)
+        if (!(s.radius <= rmax_))
+          require("particle.radius", s.radius, Range::closed(0, rmax_),
+                  "m (the largest the ghost depth covers; DomainOptions::max_radius)");
+        t.x = global_.box.wrap(s.x);
+        mine[k] = owner_of(s.x) == me;
+        if (!mine[k]) t.x[ax] = 0.5 * (lb.lo[ax] + lb.hi[ax]);
+        ids.push_back(solver_.add_particle(t));
+      }
+    } catch (...) {
+      e = std::current_exception();
+    }
+    if (comm_.max(static_cast<std::int64_t>(e != nullptr)) > 0) {
+      truncate(p, no);  // every rank undoes its additions, ids included
+      solver_.set_next_id(id0);
+      solver_.set_ghost_begin(no);
+      build_ghosts();
+      agree_refusal(e);
+    }
+    solver_.remove_if([&](std::size_t i) { return i >= no && !mine[p.id[i] - id0]; });
+    solver_.set_ghost_begin(p.size());
+    build_ghosts();
+    return ids;
   }
 
   const C& comm() const noexcept { return comm_; }
@@ -447,6 +536,51 @@ class DomainSolver {
     throw CheckpointError(path, m.substr(0, cut), m.substr(cut + 1) + " (on rank " + std::to_string(first) + ")");
   }
 
+  /// A refusal of a collective add or remove reaches every rank: a failing rank rethrows its own
+  /// exception; the others throw the lowest failing rank's type (UnstableTimeStepError,
+  /// ParameterError, else std::runtime_error) with its message and rank. Collective.
+  void agree_refusal(const std::exception_ptr& e) const {
+    const int n = comm_.size(), me = comm_.rank();
+    const int first = n - static_cast<int>(comm_.max(static_cast<std::int64_t>(e ? n - me : 0)));
+    if (first == n) return;
+    Buffer msg;
+    if (me == first) {
+      Writer w(msg);
+      std::int64_t kind = 0;
+      double dt = 0, lim = 0;
+      std::string param, text;
+      try {
+        std::rethrow_exception(e);
+      } catch (const UnstableTimeStepError& x) {
+        kind = 2, param = x.parameter(), text = x.what(), dt = solver_.settings().dt, lim = x.largest_stable_dt();
+      } catch (const ParameterError& x) {
+        kind = 1, param = x.parameter(), text = x.what();
+      } catch (const std::exception& x) {
+        text = x.what();
+      } catch (...) {
+        text = "an exception of unknown type";
+      }
+      w.put(kind);
+      w.put(dt);
+      w.put(lim);
+      const std::string m = param + '\n' + text;
+      msg.insert(msg.end(), m.begin(), m.end());
+    }
+    comm_.broadcast(msg, first);
+    if (e) std::rethrow_exception(e);
+    Reader r(msg);
+    const auto kind = r.template get<std::int64_t>();
+    const double dt = r.template get<double>(), lim = r.template get<double>();
+    const std::string m(msg.begin() + sizeof(std::int64_t) + 2 * sizeof(double), msg.end());
+    const auto cut = m.find('\n');
+    const std::string param = m.substr(0, cut), text = m.substr(cut + 1) + " (on rank " + std::to_string(first) + ")";
+    if (kind == 2)
+      throw UnstableTimeStepError(dt, lim, "a particle of a collective add, refused on rank " + std::to_string(first) +
+                                               "; nothing of the list is added");
+    if (kind == 1) throw ParameterError(param, text);
+    throw std::runtime_error(text);
+  }
+
   /// The gas's per-particle cell weights and per-cell sums, and the heat engine's counters and
   /// contact ages, are not gathered or split yet (docs/scaling.md says what must be added): on
   /// more than one rank a model with gas or heat is refused rather than half restored. Every rank
@@ -480,7 +614,7 @@ class DomainSolver {
     std::optional<solver_type> whole;  ///< the file read as a serial solver of the whole scene
     Settings settings;                 ///< this rank's Solver settings for the file's ghost depth
     Slabs slabs;
-    double depth = 0;
+    double depth = 0, rmax = 0;
     Buffer owned;  ///< the particle records this slab owns
     std::uint64_t count = 0;
     std::vector<Entry> pairs, walls;
@@ -501,16 +635,18 @@ class DomainSolver {
     Settings g = global_;
     if (whole.prepared()) g.skin = whole.skin();  // the writer's skin: the same ghost depth
     const Slabs slabs = slabs_;
-    const double depth = depth_;
+    const double depth = depth_, rm = rmax_;
     try {
       sh.settings = local_settings(g, rmax);  // the slabs must fit this file's ghost depth
     } catch (...) {
       slabs_ = slabs;
       depth_ = depth;
+      rmax_ = rm;
       throw;
     }
     sh.slabs = slabs_;
     sh.depth = depth_;
+    sh.rmax = rmax_;
     const double margin = depth_ + sh.settings.skin;
     const int me = comm_.rank(), ax = opt_.axis;
     std::vector<std::uint64_t> near;
@@ -524,6 +660,7 @@ class DomainSolver {
     }
     slabs_ = slabs;  // nothing changes before take_share()
     depth_ = depth;
+    rmax_ = rm;
     std::sort(near.begin(), near.end());
     const auto& wl = whole.neighbors();
     const auto& ids = wl.build_ids();
@@ -537,6 +674,7 @@ class DomainSolver {
   void take_share(Share sh) {
     slabs_ = sh.slabs;
     depth_ = sh.depth;
+    rmax_ = sh.rmax;
     auto& p = solver_.particles();
     truncate(p, 0);
     Reader rd(sh.owned);
@@ -569,6 +707,8 @@ class DomainSolver {
     g.validate();
     Settings s = g;
     s.skin = g.skin < 0.0 ? (rmax > 0 ? 0.2 * rmax : 1e-3) : g.skin;  // the Solver's own rule
+    rmax = std::max(rmax, opt_.max_radius);  // the ghosts reach the largest sphere add() may bring
+    rmax_ = rmax;
     depth_ = 2.0 * rmax + s.skin;
     // heat: the thermal pair loop reaches further than a contact (radiation 4 rmax, PFP 3 rmax),
     // from positions up to half a skin off the last build's, as the contacts
@@ -625,7 +765,7 @@ class DomainSolver {
         if (periodic()) p.x[i] = global_.box.wrap(p.x[i]);
         dest[i] = slabs_.owner(p.x[i][ax]);
       }
-      // histories first, while the store still matches the list's last build
+      // histories first, before the migrants leave the store
       std::vector<Entry> hp[2], hw[2];
       Buffer out[2];
       std::int64_t leaving = 0;
@@ -635,10 +775,18 @@ class DomainSolver {
         const int n = comm_.size();
         return (dest[i] - me + n) % n <= n / 2 ? 1 : 0;
       };
-      if (pass == 0) {  // the store still matches the list's last build
-        for (int d = 0; d < 2; ++d)
-          histories_of(solver_.neighbors(), p.id,
-                       [&](std::size_t i) { return i < no && dest[i] != me && dir_of(i) == d; }, hp[d], hw[d]);
+      if (pass == 0) {  // the lists' slots are the last build's (an add or remove since moved the store's)
+        std::vector<std::uint64_t> leave[2];
+        for (std::size_t i = 0; i < no; ++i)
+          if (dest[i] != me) leave[dir_of(i)].push_back(p.id[i]);
+        const auto& bid = solver_.neighbors().build_ids();
+        for (int d = 0; d < 2; ++d) {
+          std::sort(leave[d].begin(), leave[d].end());
+          if (leave[d].empty()) continue;
+          histories_of(solver_.neighbors(), bid,
+                       [&](std::size_t i) { return std::binary_search(leave[d].begin(), leave[d].end(), bid[i]); },
+                       hp[d], hw[d]);
+        }
       }
       // heat: the migrants' contact ages go along, like the histories
       if constexpr (solver_type::has_heat)
@@ -815,6 +963,7 @@ class DomainSolver {
   DomainOptions opt_;
   Slabs slabs_;
   double depth_ = 0;
+  double rmax_ = 0;  ///< m, the largest radius the ghost depth covers
   solver_type solver_;
   std::vector<std::uint32_t> send_[2];
   Vec3 shift_[2];
