@@ -9,7 +9,9 @@
 //      rank charges (the slot's layout);
 //   2. x-slabs: the same bed cut along x (periodic across the slabs' ends): both ranks discharge
 //      and both charge;
-//   3. gas:     the gas bed (gas_scene.hpp), cut along y through the bed, with the replicated gas.
+//   3. gas:     the gas bed (gas_scene.hpp), cut along y through the bed, with the replicated gas;
+//   4. refusals: a list with a sphere refused (unstable dt, larger than the ghosts cover) throws on
+//      every rank and adds nothing; the ids go on as if it had never been passed.
 // Each bed settles 2000 steps, then 4 cycles of 500 steps. The bed's own chaos grows round-off
 // some 100-fold per 1000 steps; `--cycles-off` runs the same without removing anything (every
 // removal check then fails), the differences a run of that length has anyway.
@@ -204,6 +206,38 @@ void bed_cases(const MpiComm& world) {
           ref, sc, b.s.box, 1e-9, world);
 }
 
+/// Refusals reach every rank and leave nothing behind: a list whose second sphere is far smaller
+/// than any present (an unstable dt for it) or larger than the ghost depth covers throws on every
+/// rank, and the next add gives the ids the refused list would have taken.
+void refusals(const MpiComm& world) {
+  const int rank = world.rank();
+  const Bed b(3);
+  DomainOptions ycut;
+  if (world.size() == 2) ycut.cuts = {0.0, 0.04, b.s.box.hi.y};
+  DomainSolver<Dem, MpiComm> dom(world, b.mt, b.walls, b.s, b.specs, ycut);
+  dom.run(100);
+  const ParticleSpec good{{0.04, 0.06, 0.04}, 0.0045}, low{{0.02, 0.02, 0.02}, 0.0045};
+  for (double r : {1e-5, 0.02}) {
+    int threw = 0;
+    try {
+      const ParticleSpec bad{{0.04, 0.07, 0.04}, r};
+      // one rank is the plain Solver's add_particle in order, which keeps the spheres before a refusal
+      if (world.size() > 1) dom.add({good, bad});
+      else dom.add({bad, good});
+    } catch (const ParameterError&) {  // UnstableTimeStepError is one
+      threw = 1;
+    }
+    check(world.sum(static_cast<std::int64_t>(threw)) == world.size(),
+          "refusals: radius " + std::to_string(r) + " m refused on every rank", rank);
+    check(dom.totals().particles == static_cast<std::int64_t>(b.specs.size()), "refusals: nothing added", rank);
+  }
+  const auto ids = dom.add({good, low});
+  check(ids.size() == 2 && ids[0] == b.specs.size() && ids[1] == b.specs.size() + 1, "refusals: the ids go on", rank);
+  dom.run(100);
+  check(dom.totals().particles == static_cast<std::int64_t>(b.specs.size() + 2), "refusals: then added", rank);
+  if (rank == 0) std::printf("refusals: checked\n");
+}
+
 void gas_case(const MpiComm& world) {
   const test::GasBed gb(8);  // 256 spheres in the slot, 21 cm high
   const Script sc{0.009, 0.2, 8, 4, 0.08, 0.04, 2000, 500, 4};
@@ -232,6 +266,7 @@ int main(int argc, char** argv) {
   try {
     bed_cases(world);
     gas_case(world);
+    refusals(world);
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
     ++failures;
