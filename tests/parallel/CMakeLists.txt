@@ -12,7 +12,8 @@ if(TARGET burden::mpi)
   # Two ranks on a CI box of two cores (or fewer) need oversubscription, and a waiting rank had
   # better yield its core; a root CI container needs Open MPI's run-as-root consent.
   set(_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
-  foreach(np 1 2)
+  # np3: the middle rank has two neighbours (oversubscribed on a small box: ~100 s on 2 busy cores)
+  foreach(np 1 2 3)
     add_test(NAME "test_parallel_mpi: np${np}"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:test_parallel_mpi> ${MPIEXEC_POSTFLAGS})
@@ -32,7 +33,7 @@ if(TARGET burden::mpi)
   # Particles removed and added during a run (a scripted discharge and charge) against the serial run
   add_executable(test_parallel_addrm_mpi mpi_addrm.cpp)
   target_link_libraries(test_parallel_addrm_mpi PRIVATE burden::mpi burden_project_options)
-  foreach(np 1 2)
+  foreach(np 1 2 3)
     add_test(NAME "test_parallel_addrm_mpi: np${np}"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:test_parallel_addrm_mpi> ${MPIEXEC_POSTFLAGS})
