@@ -42,9 +42,13 @@
 // Checkpoints: save() writes the serial checkpoint of the whole domain (gathered on rank 0 in id
 // order, histories keyed by id pair), which load() restarts on any rank count, as does a serial
 // Solver; the slabs are the loading options', and the lists are rebuilt at the first step.
+// Charging and discharge: remove_if(pred) and add(specs), collective, between steps: a removal
+// asks each rank about its owned particles; an add gives the serial run's ids (every rank adds
+// every spec, keeps its own); both rebuild the ghosts, and the next step's agreed rebuild drops
+// the removed pairs' histories; a spec refused on any rank is refused on all, nothing added.
 // Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
-// pressure solve), gas and heat in checkpoints of more than one rank, adding or
-// removing particles during a parallel run, OpenMP determinism across rank counts.
+// pressure solve), gas and heat in checkpoints of more than one rank, the slot study's screws and
+// charger on ranks, OpenMP determinism across rank counts.
 #pragma once
 #include <algorithm>
 #include <cmath>
