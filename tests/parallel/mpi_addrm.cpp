@@ -11,7 +11,9 @@
 //      and both charge;
 //   3. gas:     the gas bed (gas_scene.hpp), cut along y through the bed, with the replicated gas;
 //   4. refusals: a list with a sphere refused (unstable dt, larger than the ghosts cover) throws on
-//      every rank and adds nothing; the ids go on as if it had never been passed.
+//      every rank and adds nothing; the ids go on as if it had never been passed;
+//   5. crossing: a pair in sticking contact migrates at the step after a removal moved the
+//      store's slots, and keeps its history.
 // Each bed settles 2000 steps, then 4 cycles of 500 steps. The bed's own chaos grows round-off
 // some 100-fold per 1000 steps; `--cycles-off` runs the same without removing anything (every
 // removal check then fails), the differences a run of that length has anyway.
@@ -238,6 +240,56 @@ void refusals(const MpiComm& world) {
   if (rank == 0) std::printf("refusals: checked\n");
 }
 
+/// mpi_bed.cpp's crossing pair (two spheres in sticking contact that cross the cut y = 6 cm
+/// between steps 20 and 21, before any rebuild) behind a third sphere in the first slot, removed
+/// after step 20, and a fourth above the cut (a ghost below it, in the slot the removal freed):
+/// the store's slots have moved since the last build when the next step migrates the pair, and
+/// its history must still go along under the right ids (the serial run keeps it).
+void crossing_after_removal(const MpiComm& world) {
+  const int rank = world.rank();
+  MaterialTable mt;
+  mt.add(stone());
+  Settings st;
+  st.box.lo = {0, 0, 0};
+  st.box.hi = {0.08, 0.12, 0.08};
+  st.gravity = {0, 0, 0};
+  st.dt = 4e-5;
+  const double r = 0.005, y0 = 0.06 - 1e-5 - 20 * 0.5 * st.dt;
+  const std::vector<ParticleSpec> specs{{{0.06, 0.01, 0.06}, r},
+                                        {{0.03, y0, 0.04}, r, 0, {0, 0.5, 0}, {0, 0, 0.5}},
+                                        {{0.03 + 2 * r - 2e-5, y0, 0.04}, r, 0, {0, 0.5, 0}, {0, 0, 0}},
+                                        {{0.07, 0.065, 0.07}, r}};  // a ghost below the cut: it takes a freed slot
+  DomainOptions mid;
+  if (world.size() == 2) mid.cuts = {0.0, 0.06, 0.12};
+  if (world.size() == 3) mid.cuts = {0.0, 0.03, 0.06, 0.12};
+  DomainSolver<Dem, MpiComm> dom(world, mt, Walls{}, st, specs, mid);
+  dom.run(20);
+  const auto k = dom.remove_if([](const auto& p, std::size_t i) { return p.id[i] == 0; });
+  dom.run(200);
+  const auto g = dom.gather();
+  const auto migrated = world.sum(static_cast<std::int64_t>(dom.migrated()));
+  if (rank != 0) return;
+  Solver<Dem> ref(mt, Walls{}, st);
+  for (const auto& sp : specs) ref.add_particle(sp);
+  ref.run(20);
+  ref.remove_if([&](std::size_t i) { return ref.particles().id[i] == 0; });
+  ref.run(200);
+  const auto& p = ref.particles();
+  double dx = 0, dw = 0;
+  bool all = g.size() == 3 && p.size() == 3;
+  for (std::size_t i = 0; all && i < p.size(); ++i) {
+    const auto& q = g[p.id[i] - 1];
+    all = q.id == p.id[i];
+    dx = std::max(dx, norm(q.x - p.x[i]));
+    dw = std::max(dw, norm(q.w - p.w[i]));
+  }
+  std::printf("crossing after a removal: ranks %d, removed %lld, migrated %lld, max |dx| %.2e m, max |dw| %.2e rad/s\n",
+              world.size(), (long long)k, (long long)migrated, dx, dw);
+  check(k == 1 && all, "crossing: one removed, the pair gathered", rank);
+  check(world.size() > 3 || world.size() == 1 || migrated >= 2, "crossing: the pair migrated", rank);
+  check(dx < 1e-14 && dw < 1e-10, "crossing: the pair's history went along (max |dw| " + std::to_string(dw) + ")", rank);
+}
+
 void gas_case(const MpiComm& world) {
   const test::GasBed gb(8);  // 256 spheres in the slot, 21 cm high
   const Script sc{0.009, 0.2, 8, 4, 0.08, 0.04, 2000, 500, 4};
@@ -267,6 +319,7 @@ int main(int argc, char** argv) {
     bed_cases(world);
     gas_case(world);
     refusals(world);
+    crossing_after_removal(world);
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
     ++failures;
