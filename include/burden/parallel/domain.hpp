@@ -178,7 +178,8 @@ class DomainSolver {
   /// pred sees this rank's store, owned slots only (id, x, v, radius, material...): the same ids
   /// as a serial Solver's remove_if with the same test. The ghosts are rebuilt on every rank (a
   /// removed particle lingers as nobody's ghost), and the lists at the next step, as a serial run
-  /// rebuilds after a removal; the removed particles' histories go with that build.
+  /// rebuilds after a removal; the removed particles' histories go with that build. A throw from
+  /// pred on any rank throws on every rank (what was removed before it stays removed).
   template <class Pred>
   std::int64_t remove_if(Pred&& pred) {
     auto& p = solver_.particles();
