@@ -107,4 +107,12 @@ Bed cached_bed(const BedSpec& spec) {
   return settled_bed<Model>(spec, "slot_bed_" + std::to_string(spec.count) + ".bin");
 }
 
+/// The environment's bed for Model (spec_from_environment), settled or read from the cache once
+/// per process and shared by every benchmark of it.
+template <class Model>
+const Bed& shared_bed() {
+  static const Bed b = cached_bed<Model>(spec_from_environment());
+  return b;
+}
+
 }  // namespace bench

@@ -45,13 +45,7 @@ struct HotSlot {  // examples/heat_study.hpp's model
 
 bench::BedSpec spec() { return bench::spec_from_environment(); }
 
-const bench::Bed& bed() {
-  static const bench::Bed b = [] {
-    const auto s = spec();
-    return bench::cached_bed<Thesis>(s);
-  }();
-  return b;
-}
+const bench::Bed& bed() { return bench::shared_bed<Thesis>(); }
 
 std::string path(const char* name) {
   const char* t = std::getenv("TMPDIR");

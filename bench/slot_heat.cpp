@@ -76,13 +76,7 @@ constexpr int warmup_dem = 200, warmup_heat = 50;
 
 bench::BedSpec spec() { return bench::spec_from_environment(); }
 
-const bench::Bed& bed() {
-  static const bench::Bed b = [] {
-    const auto s = spec();
-    return bench::cached_bed<Thesis>(s);
-  }();
-  return b;
-}
+const bench::Bed& bed() { return bench::shared_bed<Thesis>(); }
 
 /// Table 4.1 mechanics with the thesis ore's thermal data, for the burden and the walls.
 MaterialTable materials() {

@@ -1024,7 +1024,8 @@ class Solver {
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
   [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoCoupling> ranks_;  ///< parallel/ only
-  std::optional<heat::Halo> heat_halo_;  ///< parallel/ only, with heat
+  [[no_unique_address]] std::conditional_t<has_heat, std::optional<heat::Halo>, detail::NoCoupling>
+      heat_halo_;  ///< parallel/ only, with heat
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;

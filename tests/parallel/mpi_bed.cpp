@@ -131,6 +131,30 @@ void check(bool ok, const std::string& what, int rank) {
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
+/// A serial reference run against particles gathered by id: every id once, the largest position
+/// (nearest image) and velocity differences, and the reference's contacts, momentum and mass.
+struct Against {
+  bool all;
+  double dx, dv;
+  std::int64_t contacts;
+  Vec3 P;
+  double mass;
+};
+template <class S>
+Against against(const S& ref, const std::vector<GatheredParticle>& g, const Box& box) {
+  const auto& p = ref.particles();
+  Against a{g.size() == p.size(), 0, 0, 0, ref.momentum(), 0};
+  for (std::size_t i = 0; a.all && i < p.size(); ++i) {
+    const auto& q = g[p.id[i]];
+    a.all = q.id == p.id[i];
+    a.dx = std::max(a.dx, norm(box.separation(q.x, p.x[i])));
+    a.dv = std::max(a.dv, norm(q.v - p.v[i]));
+  }
+  ref.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { a.contacts += j < p.size(); });
+  for (std::size_t i = 0; i < p.size(); ++i) a.mass += p.mass[i];
+  return a;
+}
+
 /// Run a scene both ways and compare on rank 0. Returns the domain solver's last cut.
 double compare(const char* name, const Scene& c, int steps, DomainOptions opt, double tol_x, const MpiComm& world) {
   const int rank = world.rank();
@@ -155,19 +179,7 @@ double compare(const char* name, const Scene& c, int steps, DomainOptions opt, d
     for (const auto& s : c.specs) ref.add_particle(s);
     ref.run(static_cast<std::uint64_t>(steps));
     const auto& p = ref.particles();
-    double dx = 0, dv = 0;
-    bool all = g.size() == p.size();
-    for (std::size_t i = 0; all && i < p.size(); ++i) {
-      const auto& q = g[p.id[i]];
-      all = q.id == p.id[i];
-      dx = std::max(dx, norm(c.s.box.separation(q.x, p.x[i])));
-      dv = std::max(dv, norm(q.v - p.v[i]));
-    }
-    std::int64_t contacts = 0;
-    ref.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { contacts += j < p.size(); });
-    const Vec3 P = ref.momentum();
-    double mass = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    const auto [all, dx, dv, contacts, P, mass] = against(ref, g, c.s.box);
     std::printf("%s: ranks %d, %d steps, %.3f s (comm share %.1f %%), owned imbalance %.3f, cut[1] %.4f m, "
                 "ghosts %lld, migrated %lld, threads %d (smallest rank's store %lld)\n",
                 name, world.size(), steps, wall_max, 100 * comm_share, imb, cut, (long long)ghosts, (long long)migrated,
@@ -275,19 +287,7 @@ void compare_gas(int layers, int steps, double cut, double tol_x, const MpiComm&
     ref.run(static_cast<std::uint64_t>(steps / interval * interval));
     const double ref_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     const auto& p = ref.particles();
-    double dx = 0, dv = 0;
-    bool all = g.size() == p.size();
-    for (std::size_t i = 0; all && i < p.size(); ++i) {
-      const auto& q = g[p.id[i]];
-      all = q.id == p.id[i];
-      dx = std::max(dx, norm(c.s.box.separation(q.x, p.x[i])));
-      dv = std::max(dv, norm(q.v - p.v[i]));
-    }
-    std::int64_t contacts = 0;
-    ref.for_each_contact([&](std::size_t, std::size_t j, const auto&, const auto&) { contacts += j < p.size(); });
-    const Vec3 P = ref.momentum();
-    double mass = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass[i];
+    const auto [all, dx, dv, contacts, P, mass] = against(ref, g, c.s.box);
     // the gas fields: pressure against the pressure drop across the mesh, velocities against the
     // fastest face
     const auto& ga = ref.gas();
