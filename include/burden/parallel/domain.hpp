@@ -379,7 +379,7 @@ class DomainSolver {
     std::size_t bytes = 0;
     if (comm_.size() == 1) {  // the plain Solver's checkpoint, byte for byte
       try {
-        bytes = io::save_checkpoint(path, solver_, extra, hook);
+        bytes = write_checkpoint(path, solver_, extra, hook);
       } catch (...) {
         e = std::current_exception();
       }
@@ -463,7 +463,7 @@ class DomainSolver {
         // rank 0's gas replica, report and counters are the domain's; its slots are not
         if constexpr (solver_type::has_gas) whole.coupling().drop_particle_weights(std::move(reaction));
         if constexpr (solver_type::has_heat) whole.thermal().set_ages(ages);  // rates, totals, counters: rank 0's, global
-        bytes = io::save_checkpoint(path, whole, extra, hook);
+        bytes = write_checkpoint(path, whole, extra, hook);
       } catch (...) {
         e = std::current_exception();
       }
@@ -500,7 +500,7 @@ class DomainSolver {
     try {  // no communication in here: a rank that throws must not leave the others waiting
       r.emplace(path, std::string(bytes.begin(), bytes.end()));
       Buffer().swap(bytes);
-      r->require_composition(solver_type::checkpoint_composition());
+      r->require_composition(checkpoint_composition());
       if (comm_.size() == 1) solver_.load(*r);
       else sh = read_share(*r);
     } catch (...) {
@@ -516,7 +516,26 @@ class DomainSolver {
     agree(e, path);
   }
 
+  /// The composition a checkpoint of this run names: the Solver's, and the tail a scene built on
+  /// it adds (scenes::DomainSlotStudy: "; slot study", so a serial SlotStudy restarts its files).
+  std::string checkpoint_composition() const { return solver_type::checkpoint_composition() + composition_tail_; }
+  void set_checkpoint_composition_tail(std::string tail) { composition_tail_ = std::move(tail); }
+
  private:
+  std::size_t write_checkpoint(const std::string& path, const solver_type& s,
+                               const std::function<void(io::CheckpointWriter&)>& extra, const io::WriteHook& hook) const {
+    if (composition_tail_.empty()) return io::save_checkpoint(path, s, extra, hook);
+    struct Named {  // the Solver's sections under the scene's composition
+      const solver_type& s;
+      std::string name;
+      std::string checkpoint_composition() const { return name; }
+      void save(io::CheckpointWriter& w) const { s.save(w); }
+      void load(const io::CheckpointReader&) {}
+    } named{s, checkpoint_composition()};
+    return io::save_checkpoint(path, named, extra, hook);
+  }
+  std::string composition_tail_;
+
   // ---- the gas across ranks: the mesh replicated, the particles split ----
 
   /// Each rank maps its owned particles only; their deposits are summed over ranks before the
@@ -786,11 +805,14 @@ class DomainSolver {
 
   /// Owned particles whose slab is another rank's go to the neighbour towards it, with their
   /// pairs' histories; repeated until every particle is home (more than one hop only after the
-  /// cuts moved by more than a slab; a particle forwarded so loses the histories its first hop
-  /// carried). Ghosts are dropped first.
+  /// cuts moved by more than a slab; a particle forwarded so takes along the histories and contact
+  /// ages its first hop brought). Ghosts are dropped first.
   void migrate() {
     auto& p = solver_.particles();
     const int me = comm_.rank(), ax = opt_.axis;
+    // histories that arrived in this call: a migrant forwarded on (after a cut moved by more than
+    // a slab) takes its pairs' along again; the solver gets them once every particle is home
+    std::vector<Entry> pool_p, pool_w;
     for (int pass = 0; pass < comm_.size(); ++pass) {
       const std::size_t no = solver_.owned_count();
       std::vector<int> dest(p.size(), me);
@@ -808,22 +830,28 @@ class DomainSolver {
         const int n = comm_.size();
         return (dest[i] - me + n) % n <= n / 2 ? 1 : 0;
       };
+      std::vector<std::uint64_t> leave[2];
+      for (std::size_t i = 0; i < no; ++i)
+        if (dest[i] != me) leave[dir_of(i)].push_back(p.id[i]);
+      for (int d = 0; d < 2; ++d) std::sort(leave[d].begin(), leave[d].end());
+      auto leaves = [&](int d, std::uint64_t id) { return std::binary_search(leave[d].begin(), leave[d].end(), id); };
       if (pass == 0) {  // the lists' slots are the last build's (an add or remove since moved the store's)
-        std::vector<std::uint64_t> leave[2];
-        for (std::size_t i = 0; i < no; ++i)
-          if (dest[i] != me) leave[dir_of(i)].push_back(p.id[i]);
         const auto& bid = solver_.neighbors().build_ids();
+        for (int d = 0; d < 2; ++d)
+          if (!leave[d].empty())
+            histories_of(solver_.neighbors(), bid, [&](std::size_t i) { return leaves(d, bid[i]); }, hp[d], hw[d]);
+      } else {  // a forwarded migrant's pairs came in the pool
         for (int d = 0; d < 2; ++d) {
-          std::sort(leave[d].begin(), leave[d].end());
           if (leave[d].empty()) continue;
-          histories_of(solver_.neighbors(), bid,
-                       [&](std::size_t i) { return std::binary_search(leave[d].begin(), leave[d].end(), bid[i]); },
-                       hp[d], hw[d]);
+          for (const Entry& e : pool_p)
+            if (leaves(d, e.first.first) || leaves(d, e.first.second)) hp[d].push_back(e);
+          for (const Entry& e : pool_w)
+            if (leaves(d, e.first.first)) hw[d].push_back(e);
         }
       }
-      // heat: the migrants' contact ages go along, like the histories
-      if constexpr (solver_type::has_heat)
-        if (pass == 0) carry_ages(no, dest, dir_of);
+      // heat: the migrants' contact ages go along, like the histories (a forwarded one's too: the
+      // engine holds the ages that came with it)
+      if constexpr (solver_type::has_heat) carry_ages(no, dest, dir_of);
       std::vector<std::size_t> gone;
       std::uint64_t count[2] = {0, 0};
       Buffer rec[2];
@@ -860,9 +888,11 @@ class DomainSolver {
         unpack_entries(r, cw);
       }
       solver_.set_ghost_begin(p.size());
-      if (!cp.empty() || !cw.empty()) solver_.carry_history(std::move(cp), std::move(cw));
+      pool_p.insert(pool_p.end(), cp.begin(), cp.end());
+      pool_w.insert(pool_w.end(), cw.begin(), cw.end());
       if (comm_.max(leaving) == 0) break;
     }
+    if (!pool_p.empty() || !pool_w.empty()) solver_.carry_history(std::move(pool_p), std::move(pool_w));
   }
 
   /// Move the cuts to even the owned counts (balance_shift on the summed histogram).
