@@ -22,66 +22,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../scenes/tiny_slot.hpp"
 #include "io_test_util.hpp"
 
 using namespace burden;
 
 namespace {
 
-struct HotSlot {  // examples/heat_study.hpp's model: everything on
-  using contact = contact::ThesisLaw;
-  using drag = drag::DiFelice;
-  using grid = fluid::Cartesian<2>;
-  using heat = heat::Transfer<heat::NusseltThesis, heat::StaticConduction, heat::CollisionalConduction,
-                              heat::ParticleFluidParticle, heat::Radiation>;
-};
-struct ColdSlot {
-  using contact = contact::ThesisLaw;
-};
+using test::ColdSlot;
+using test::HotSlot;
+using test::tiny_materials;
+using test::tiny_settings;
 using HotStudy = scenes::SlotStudy<HotSlot, scenes::CentralBand>;
 using ColdStudy = scenes::SlotStudy<ColdSlot>;
-
-/// A tiny slot (0.6 m x 0.6 m, 5 cm ore and 4 cm coal) with the hot gas on from the start and a
-/// fast discharge, so that a few thousand steps see the screws take spheres and the charger put
-/// them back.
-scenes::SlotStudySettings tiny_settings(std::size_t ore, std::size_t coal) {
-  scenes::SlotStudySettings ss;
-  auto& g = ss.geometry;
-  g.width = 0.6;
-  g.height = 0.6;
-  g.depth = 0.2;
-  g.screw_length = 0.18;
-  g.opening_width = 0.2;
-  g.trough_depth = 0.06;
-  g.headroom = 0.6;
-  g.wall_material = 2;
-  ss.species = {{ore, 0.05, 0}, {coal, 0.04, 1}};
-  ss.dt = 7.5e-5;
-  ss.discharge_rate = 40.0;
-  ss.seed = 3;
-  ss.threads = 1;
-  ss.mesh_cells_x = 4;
-  ss.mesh_cells_y = 4;
-  ss.inlets.height = 0.15;
-  ss.inlets.width = 0.15;
-  ss.inlets.velocity = 3.0;
-  ss.inlets.temperature = 1273.15;
-  ss.inlets.start_time = 0.0;
-  ss.coupling_interval = 20;
-  ss.heat.interval = 5;
-  return ss;
-}
-
-MaterialTable tiny_materials() {
-  Material ore = scenes::thesis_ore(), coal = scenes::thesis_coal();
-  Material wall = ore;
-  wall.name = "wall";
-  MaterialTable m;
-  m.add(ore);
-  m.add(coal);
-  m.add(wall);
-  return m;
-}
 
 template <class StudyT>
 void discharge(StudyT& s, std::uint64_t steps) {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "../core/vec3.hpp"
 #include "../fluid/gas.hpp"
 #include "../fluid/grid.hpp"
+#include "../solver.hpp"  // ParticleSpec: what the charger adds
 
 namespace burden::scenes {
 
@@ -315,6 +317,31 @@ struct Removed {
   double temperature = std::numeric_limits<double>::quiet_NaN();  ///< K, when the model has heat
 };
 
+/// What the screws and the charger ask of the run they act on: the particles to scan, every
+/// rank's share of a few records, a maximum over ranks, and removal and addition by the run's own
+/// means. This is a serial Solver's (one store, nothing to gather); scenes/slot_study_ranks.hpp
+/// specialises it for a parallel::DomainSolver (owned particles scanned, records all-gathered,
+/// its collective remove_if and add), so the same selection runs on every rank on the same data.
+template <class S>
+struct RunAccess {
+  static const auto& store(const S& s) { return s.particles(); }
+  static std::size_t scanned(const S& s) { return s.particles().size(); }
+  static double dt(const S& s) { return s.settings().dt; }
+  template <class T>
+  static std::vector<T> all_gather(const S&, std::vector<T> mine) { return mine; }
+  static double max(const S&, double v) { return v; }
+  static void remove_ids(S& s, const std::vector<std::uint64_t>& sorted_ids) {
+    const auto& p = s.particles();
+    s.remove_if([&](std::size_t i) { return std::binary_search(sorted_ids.begin(), sorted_ids.end(), p.id[i]); });
+  }
+  template <class Spec>
+  static std::vector<std::uint64_t> add(S& s, const std::vector<Spec>& specs) {
+    std::vector<std::uint64_t> ids;
+    for (const Spec& q : specs) ids.push_back(s.add_particle(q));
+    return ids;
+  }
+};
+
 /// The two screws: particles whose centres have dropped below the floor through an opening are
 /// taken out at a set total mass rate (split evenly between the screws, lowest particle first).
 /// A rate <= 0 takes every such particle at once. No backlog builds up: a screw that finds its
@@ -332,63 +359,71 @@ class ScrewDischarge {
     require("discharge.along_screw", along_screw, Range::closed(0.0, 1.0));
   }
 
+  /// One step's discharge from `run` (a Solver, or a DomainSolver on every rank: a collective
+  /// call there, and every rank gets the same list back).
   template <class S>
-  std::vector<Removed> apply(S& solver) {
+  std::vector<Removed> apply(S& run) {
+    using A = RunAccess<S>;
+    const auto& p = A::store(run);
+    const double dt = A::dt(run);
+    // the few candidates of either screw, of every rank: the selection below then sees the same
+    // records in the same order on every rank (sorted by height or id, never by slot)
+    const auto [t1, t2] = g_.tips();
+    const double h = 0.5 * g_.opening_width;
+    std::vector<Candidate> mine;
+    for (std::size_t i = 0, n = A::scanned(run); i < n; ++i) {
+      if (p.inv_mass[i] == 0.0) continue;
+      const Vec3& x = p.x[i];
+      const bool below = x.y < -p.radius[i];
+      const bool over = along_ > 0.0 && rate_ > 0.0 && x.y > 0.0 && x.y < 1.5 * p.radius[i] && (x.x < t1 - h || x.x > t2 + h);
+      if (below || over) mine.push_back({removed_of(p, i), x.x, x.y, below});
+    }
+    const std::vector<Candidate> all = A::all_gather(run, std::move(mine));
     std::vector<Removed> out;
-    auto& p = solver.particles();
-    const double dt = solver.settings().dt;
+    const double mid = 0.5 * g_.width;
     for (int screw = 0; screw < 2; ++screw) {
-      // candidates of this screw: below the floor, on its side of the slot
-      const double mid = 0.5 * g_.width;
-      std::vector<std::uint32_t> cand;
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.x[i].y < -p.radius[i] && ((p.x[i].x < mid) == (screw == 0)) && p.inv_mass[i] != 0.0)
-          cand.push_back(static_cast<std::uint32_t>(i));
+      std::vector<const Candidate*> cand;  // below the floor, on this screw's side of the slot
+      for (const Candidate& c : all)
+        if (c.below && ((c.x < mid) == (screw == 0))) cand.push_back(&c);
       if (rate_ <= 0.0) {
-        for (auto i : cand) out.push_back(removed_of(p, i));
-      } else {
-        budget_[screw] += 0.5 * (1.0 - along_) * rate_ * dt;
-        if (along_ > 0.0) {
-          // over the screw: resting on the floor between the wall and the opening
-          along_budget_[screw] += 0.5 * along_ * rate_ * dt;
-          const auto [t1, t2] = g_.tips();
-          const double h = 0.5 * g_.opening_width;
-          std::vector<std::uint32_t> bed;
-          for (std::size_t i = 0; i < p.size(); ++i) {
-            const double x = p.x[i].x;
-            const bool over = screw == 0 ? x < t1 - h : x > t2 + h;
-            if (over && p.x[i].y > 0.0 && p.x[i].y < 1.5 * p.radius[i] && p.inv_mass[i] != 0.0)
-              bed.push_back(static_cast<std::uint32_t>(i));
-          }
-          std::sort(bed.begin(), bed.end(), [&](auto a, auto b) { return p.id[a] < p.id[b]; });
-          while (!bed.empty()) {
-            const std::size_t k = static_cast<std::size_t>(rng_.uniform() * double(bed.size())) % bed.size();
-            const auto i = bed[k];
-            if (along_budget_[screw] < p.mass[i]) break;
-            along_budget_[screw] -= p.mass[i];
-            out.push_back(removed_of(p, i));
-            bed[k] = bed.back();
-            bed.pop_back();
-          }
-          if (bed.empty()) along_budget_[screw] = std::min(along_budget_[screw], m_ref_);
-        }
-        std::sort(cand.begin(), cand.end(), [&](auto a, auto b) { return p.x[a].y < p.x[b].y; });
-        std::size_t k = 0;
-        while (k < cand.size() && budget_[screw] >= p.mass[cand[k]]) {
-          budget_[screw] -= p.mass[cand[k]];
-          const auto i = cand[k++];
-          out.push_back(removed_of(p, i));
-        }
-        // no backlog: a screw that emptied its trough keeps at most one particle's worth
-        if (!cand.empty()) m_ref_ = p.mass[cand.back()];
-        if (k == cand.size()) budget_[screw] = std::min(budget_[screw], m_ref_);
+        std::sort(cand.begin(), cand.end(), [](auto a, auto b) { return a->r.id < b->r.id; });
+        for (auto c : cand) out.push_back(c->r);
+        continue;
       }
+      budget_[screw] += 0.5 * (1.0 - along_) * rate_ * dt;
+      if (along_ > 0.0) {
+        // over the screw: resting on the floor between the wall and the opening
+        along_budget_[screw] += 0.5 * along_ * rate_ * dt;
+        std::vector<const Candidate*> bed;
+        for (const Candidate& c : all)
+          if (!c.below && (screw == 0 ? c.x < t1 - h : c.x > t2 + h)) bed.push_back(&c);
+        std::sort(bed.begin(), bed.end(), [](auto a, auto b) { return a->r.id < b->r.id; });
+        while (!bed.empty()) {
+          const std::size_t k = static_cast<std::size_t>(rng_.uniform() * double(bed.size())) % bed.size();
+          if (along_budget_[screw] < bed[k]->r.mass) break;
+          along_budget_[screw] -= bed[k]->r.mass;
+          out.push_back(bed[k]->r);
+          bed[k] = bed.back();
+          bed.pop_back();
+        }
+        if (bed.empty()) along_budget_[screw] = std::min(along_budget_[screw], m_ref_);
+      }
+      // lowest first; equal heights by id, so the order is the same whatever the store's
+      std::sort(cand.begin(), cand.end(), [](auto a, auto b) { return a->y < b->y || (a->y == b->y && a->r.id < b->r.id); });
+      std::size_t k = 0;
+      while (k < cand.size() && budget_[screw] >= cand[k]->r.mass) {
+        budget_[screw] -= cand[k]->r.mass;
+        out.push_back(cand[k++]->r);
+      }
+      // no backlog: a screw that emptied its trough keeps at most one particle's worth
+      if (!cand.empty()) m_ref_ = cand.back()->r.mass;
+      if (k == cand.size()) budget_[screw] = std::min(budget_[screw], m_ref_);
     }
     if (!out.empty()) {
       std::vector<std::uint64_t> ids;
       for (const auto& r : out) { ids.push_back(r.id); mass_ += r.mass; }
       std::sort(ids.begin(), ids.end());
-      solver.remove_if([&](std::size_t i) { return std::binary_search(ids.begin(), ids.end(), p.id[i]); });
+      A::remove_ids(run, ids);
       count_ += out.size();
     }
     return out;
@@ -414,6 +449,13 @@ class ScrewDischarge {
   }
 
  private:
+  /// A sphere the screws may take: below the floor (at a tip) or resting over a screw.
+  struct Candidate {
+    Removed r;
+    double x, y;  ///< m, its centre across and up the slot
+    bool below;
+  };
+
   /// What charging particle i again needs, with its temperature where the store has one.
   template <class P>
   static Removed removed_of(const P& p, std::size_t i) {
@@ -458,62 +500,104 @@ class TopCharger {
     rng_.set_state(st);
   }
 
-  /// Add each removed sphere back; on_added(new_id, removed) lets the caller carry tags over.
+  /// Add each removed sphere back into `run` (a Solver, or a DomainSolver on every rank with the
+  /// same list: collective there); on_added(new_id, removed) lets the caller carry tags over. A
+  /// slot too short to charge in throws before any sphere is added.
   template <class S, class OnAdded>
-  void apply(S& solver, const std::vector<Removed>& removed, OnAdded&& on_added) {
+  void apply(S& run, const std::vector<Removed>& removed, OnAdded&& on_added) {
     if (removed.empty()) return;
-    auto& p = solver.particles();
+    using A = RunAccess<S>;
+    const auto& p = A::store(run);
+    const std::size_t n = A::scanned(run);
     double dmax = 0;
-    for (double r : p.radius) dmax = std::max(dmax, 2 * r);
+    for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, 2 * p.radius[i]);
     for (const auto& r : removed) dmax = std::max(dmax, 2 * r.radius);
+    dmax = A::max(run, dmax);
     // columns in x and z at least one diameter wide: a sphere's possible contacts lie in the 3 x 3
     // columns around its own
     const int nc = std::max(1, static_cast<int>(g_.width / dmax));
     const int nz = std::max(1, static_cast<int>(g_.depth / dmax));
+    const std::size_t ncol = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nz);
     const double cw = g_.width / nc;
-    struct Placed { double x, y, z, r; };
-    std::vector<std::vector<Placed>> col(static_cast<std::size_t>(nc) * static_cast<std::size_t>(nz));
     auto cx_of = [&](double x) { return std::clamp(static_cast<int>(std::floor(x / cw)), 0, nc - 1); };
     auto cz_of = [&](double z) {
       const double zw = z - g_.depth * std::floor(z / g_.depth);
       return std::clamp(static_cast<int>(zw / g_.depth * nz), 0, nz - 1);
     };
-    double y_top = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      col[static_cast<std::size_t>(cz_of(p.x[i].z) * nc + cx_of(p.x[i].x))].push_back(
-          {p.x[i].x, p.x[i].y, p.x[i].z, p.radius[i]});
-      y_top = std::max(y_top, p.x[i].y + p.radius[i]);
+    auto col_of = [&](const Vec3& x) { return static_cast<std::size_t>(cz_of(x.z) * nc + cx_of(x.x)); };
+    // each column's top over every rank; only the spheres near it are gathered (a drop that
+    // lands lower than they can vouch for is done again with all of them)
+    constexpr double none = -std::numeric_limits<double>::infinity();
+    std::vector<double> top(ncol, none);
+    for (std::size_t i = 0; i < n; ++i) top[col_of(p.x[i])] = std::max(top[col_of(p.x[i])], p.x[i].y + p.radius[i]);
+    {
+      const std::vector<double> tops = A::all_gather(run, top);
+      for (std::size_t k = 0; k < tops.size(); ++k) top[k % ncol] = std::max(top[k % ncol], tops[k]);
     }
+    double y_top = 0;
+    for (double t : top) y_top = std::max(y_top, t);
+    std::vector<double> floor_of(ncol);  // below this, a column's spheres were not gathered
+    const std::uint64_t st0[4] = {rng_.state()[0], rng_.state()[1], rng_.state()[2], rng_.state()[3]};
+    for (double depth : {3.0 * dmax, std::numeric_limits<double>::infinity()}) {
+      for (std::size_t c = 0; c < ncol; ++c) floor_of[c] = top[c] - depth;
+      std::vector<Placed> near;
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.x[i].y + p.radius[i] >= floor_of[col_of(p.x[i])]) near.push_back({p.x[i].x, p.x[i].y, p.x[i].z, p.radius[i]});
+      std::vector<std::vector<Placed>> col(ncol);
+      for (const Placed& q : A::all_gather(run, std::move(near))) col[col_of({q.x, q.y, q.z})].push_back(q);
+      rng_.set_state(st0);
+      if (auto specs = drop(removed, col, floor_of, y_top, nc, nz, cx_of, cz_of)) {
+        const std::vector<std::uint64_t> ids = A::add(run, *specs);
+        for (std::size_t k = 0; k < ids.size(); ++k) on_added(ids[k], removed[k]);
+        return;
+      }
+    }
+  }
+
+ private:
+  struct Placed { double x, y, z, r; };
+
+  /// Where each removed sphere lands, in order, onto the gathered spheres and those dropped before
+  /// it; nothing if one lands lower than a column's ungathered spheres could have held it.
+  template <class Cx, class Cz>
+  std::optional<std::vector<ParticleSpec>> drop(const std::vector<Removed>& removed, std::vector<std::vector<Placed>>& col,
+                                                const std::vector<double>& floor_of, double y_top, int nc, int nz,
+                                                Cx&& cx_of, Cz&& cz_of) {
+    std::vector<ParticleSpec> specs;
     for (const auto& r : removed) {
       const auto [xl, xr] = g_.walls_at(std::min(y_top, g_.top()));
       const double x = detail::pick_x(pattern_, r.material, xl, xr, r.radius, rng_);
       const double z = rng_.uniform(0.0, g_.depth);
       const int cx = cx_of(x), cz = cz_of(z);
-      double y = 0;  // the floor
+      double y = 0;          // the floor
+      double vouch = -1e300;  // an ungathered sphere would hold it below this
       for (int dz = -1; dz <= 1; ++dz) {
         if (dz > -1 && dz - (-1) >= nz) break;  // fewer than 3 z columns: each once
         const int jz = ((cz + dz) % nz + nz) % nz;
-        for (int jx = std::max(0, cx - 1); jx <= std::min(nc - 1, cx + 1); ++jx)
-          for (const Placed& q : col[static_cast<std::size_t>(jz * nc + jx)]) {
+        for (int jx = std::max(0, cx - 1); jx <= std::min(nc - 1, cx + 1); ++jx) {
+          const std::size_t c = static_cast<std::size_t>(jz * nc + jx);
+          vouch = std::max(vouch, floor_of[c] + r.radius);
+          for (const Placed& q : col[c]) {
             double dzq = q.z - z;
             dzq -= g_.depth * std::nearbyint(dzq / g_.depth);
             const double h2 = (q.x - x) * (q.x - x) + dzq * dzq, rs = q.r + r.radius;
             if (h2 < rs * rs) y = std::max(y, q.y + std::sqrt(rs * rs - h2));
           }
+        }
       }
+      if (y < vouch) return std::nullopt;
       y += r.radius * 0.05;
       if (y < r.radius * 1.05) y = r.radius * 1.05;
       if (y > g_.top() - r.radius)
         throw ParameterError("slot.headroom", "parameter 'slot.headroom' = " + std::to_string(g_.headroom) +
                                                   " m is too small to charge on top of the bed; allowed: more");
-      const std::uint64_t id = solver.add_particle({{x, y, z}, r.radius, r.material, {}, {}, false, feed_temperature});
+      specs.push_back({{x, y, z}, r.radius, r.material, {}, {}, false, feed_temperature});
       col[static_cast<std::size_t>(cz * nc + cx)].push_back({x, y, z, r.radius});
       y_top = std::max(y_top, y + r.radius);
-      on_added(id, r);
     }
+    return specs;
   }
 
- private:
   SlotGeometry g_;
   Random rng_;
   Pattern pattern_;

@@ -64,6 +64,93 @@ struct SlotStudySettings {
   }
 };
 
+namespace detail {
+/// The solver settings a study's settings give (SlotStudy and the ranks' DomainSlotStudy).
+inline Settings study_solver_settings(const SlotStudySettings& s) {
+  Settings st;
+  st.box = s.geometry.box();
+  st.dt = s.dt;
+  st.threads = s.threads;
+  st.design_impact_speed = std::sqrt(2 * 9.81 * s.geometry.height);  // a fall from the top of the bed
+  st.heat = s.heat;
+  st.heat.initial_temperature = s.feed_temperature;
+  return st;
+}
+
+/// The gas mesh, inlets and coupling a study's settings give.
+template <class Coupling>
+Coupling study_coupling(const SlotStudySettings& s, const Settings& st) {
+  fluid::GasSettings gs;
+  gs.gas = s.gas;
+  gs.solver = s.gas_solver;
+  gs.inlets = s.geometry.gas_inlets(s.inlets);
+  gs.gravity = st.gravity;
+  fluid::CouplingSettings cs;
+  cs.interval = s.coupling_interval;
+  cs.require_coverage = false;  // the poured cloud and charged spheres fall from above the mesh
+  return Coupling(s.geometry.gas_mesh(s.mesh_cells_x, s.mesh_cells_y), gs, cs);
+}
+
+/// The poured burden: species interleaved in proportion (sphere k is of the species whose share
+/// is most behind), each where the pattern lets it land; reproducible from the seed.
+template <class Pattern>
+std::vector<ParticleSpec> study_pour(const SlotStudySettings& s, const Pattern& pattern) {
+  std::size_t total = 0;
+  for (const auto& sp : s.species) total += sp.count;
+  std::vector<std::size_t> left;
+  for (const auto& sp : s.species) left.push_back(sp.count);
+  std::vector<std::uint32_t> kind(total);
+  for (std::size_t k = 0; k < total; ++k) {
+    std::size_t best = 0;
+    double lag = -1e300;
+    for (std::size_t q = 0; q < s.species.size(); ++q) {
+      if (!left[q]) continue;
+      const double l = double(left[q]) / double(s.species[q].count);
+      if (l > lag) { lag = l; best = q; }
+    }
+    kind[k] = static_cast<std::uint32_t>(best);
+    --left[best];
+  }
+  std::vector<ParticleSpec> out;
+  out.reserve(total);
+  PourFill fill;
+  fill.seed = s.seed;
+  fill.fill(
+      s.geometry, total, [&](std::size_t k) { return 0.5 * s.species[kind[k]].diameter; },
+      [&](std::size_t k) { return s.species[kind[k]].material; }, pattern,
+      [&](Vec3 x, Vec3 v, std::size_t k) {
+        const Species& sp = s.species[kind[k]];
+        out.push_back({x, 0.5 * sp.diameter, sp.material, v});
+      });
+  return out;
+}
+
+/// The settling loop: step until the bed is at rest (rest() below the threshold, after at least
+/// 1 s) or settle_time; on_sample() every 0.05 s of simulated time; stop() after every step.
+/// Counts the run's steps from the pour, so a restart during it settles on to the same end.
+/// Returns the rest measure reached and whether the settling is over (false: stop() cut it short).
+struct Settled {
+  double rest;
+  bool done;
+};
+template <class Run, class Rest, class OnSample, class Stop>
+Settled settle_loop(const SlotStudySettings& s, Run& run, Rest&& rest_now, OnSample&& on_sample, Stop&& stop) {
+  const auto steps = static_cast<std::uint64_t>(s.settle_time / s.dt);
+  const std::uint64_t check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / s.dt));
+  double rest = 1;
+  while (run.step_count() < steps) {
+    run.step();
+    if (run.step_count() % check == 0) {
+      on_sample();
+      rest = rest_now();
+      if (run.time() > 1.0 && rest < s.rest_threshold) break;
+    }
+    if (stop()) return {rest, false};
+  }
+  return {rest, true};
+}
+}  // namespace detail
+
 template <class Model, class Pattern = UniformMix>
 class SlotStudy {
  public:
@@ -75,29 +162,13 @@ class SlotStudy {
       : s_(std::move(s)), pattern_(pattern), screws_(s_.geometry, s_.discharge_rate, s_.along_screw),
         charger_(s_.geometry, s_.seed + 1, pattern) {
     s_.validate();
-    Settings st;
-    st.box = s_.geometry.box();
-    st.dt = s_.dt;
-    st.threads = s_.threads;
-    st.design_impact_speed = std::sqrt(2 * 9.81 * s_.geometry.height);  // a fall from the top of the bed
-    st.heat = s_.heat;
-    st.heat.initial_temperature = s_.feed_temperature;
+    const Settings st = detail::study_solver_settings(s_);
     charger_.feed_temperature = s_.feed_temperature;
-    if constexpr (has_gas) {
-      fluid::GasSettings gs;
-      gs.gas = s_.gas;
-      gs.solver = s_.gas_solver;
-      gs.inlets = s_.geometry.gas_inlets(s_.inlets);
-      gs.gravity = st.gravity;
-      fluid::CouplingSettings cs;
-      cs.interval = s_.coupling_interval;
-      cs.require_coverage = false;  // the poured cloud and charged spheres fall from above the mesh
-      solver_ = std::make_unique<solver_type>(
-          std::move(materials), s_.geometry.walls(), st,
-          typename solver_type::coupling_type(s_.geometry.gas_mesh(s_.mesh_cells_x, s_.mesh_cells_y), gs, cs));
-    } else {
+    if constexpr (has_gas)
+      solver_ = std::make_unique<solver_type>(std::move(materials), s_.geometry.walls(), st,
+                                              detail::study_coupling<typename solver_type::coupling_type>(s_, st));
+    else
       solver_ = std::make_unique<solver_type>(std::move(materials), s_.geometry.walls(), st);
-    }
   }
 
   /// A copy of `other`'s whole state (the solver's particles, contacts, gas and heat; the
@@ -152,33 +223,7 @@ class SlotStudy {
 
   /// Pour the burden (species interleaved in proportion, each where the pattern lets it land).
   void pour() {
-    std::vector<Species> order;
-    std::size_t total = 0;
-    for (const auto& sp : s_.species) total += sp.count;
-    // interleave: sphere k is of the species whose share is most behind
-    std::vector<std::size_t> left;
-    for (const auto& sp : s_.species) left.push_back(sp.count);
-    std::vector<std::uint32_t> kind(total);
-    for (std::size_t k = 0; k < total; ++k) {
-      std::size_t best = 0;
-      double lag = -1e300;
-      for (std::size_t q = 0; q < s_.species.size(); ++q) {
-        if (!left[q]) continue;
-        const double l = double(left[q]) / double(s_.species[q].count);
-        if (l > lag) { lag = l; best = q; }
-      }
-      kind[k] = static_cast<std::uint32_t>(best);
-      --left[best];
-    }
-    PourFill fill;
-    fill.seed = s_.seed;
-    fill.fill(
-        s_.geometry, total, [&](std::size_t k) { return 0.5 * s_.species[kind[k]].diameter; },
-        [&](std::size_t k) { return s_.species[kind[k]].material; }, pattern_,
-        [&](Vec3 x, Vec3 v, std::size_t k) {
-          const Species& sp = s_.species[kind[k]];
-          solver_->add_particle({x, 0.5 * sp.diameter, sp.material, v});
-        });
+    for (const ParticleSpec& q : detail::study_pour(s_, pattern_)) solver_->add_particle(q);
     solver_->prepare();
   }
 
@@ -193,21 +238,12 @@ class SlotStudy {
   /// restarted from a checkpoint taken during it settles on to the same end.
   template <class OnSample, class Stop>
   double settle(OnSample&& on_sample, Stop&& stop) {
-    const auto steps = static_cast<std::uint64_t>(s_.settle_time / s_.dt);
-    const std::uint64_t check = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / s_.dt));
     const double m = mean_mass(), d = mean_diameter();
-    double rest = 1;
-    while (solver_->step_count() < steps) {
-      solver_->step();
-      if (solver_->step_count() % check == 0) {
-        on_sample();
-        rest = analysis::rest_measure(solver_->kinetic_energy(), solver_->size(), m, 9.81, d);
-        if (solver_->time() > 1.0 && rest < s_.rest_threshold) break;
-      }
-      if (stop()) return rest;
-    }
-    t_discharge_ = solver_->time();
-    return rest;
+    const detail::Settled r = detail::settle_loop(
+        s_, *solver_, [&] { return analysis::rest_measure(solver_->kinetic_energy(), solver_->size(), m, 9.81, d); },
+        on_sample, stop);
+    if (r.done) t_discharge_ = solver_->time();
+    return r.rest;
   }
 
   /// One step of the discharge: DEM (and gas, heat), the screws take their share, the charger
