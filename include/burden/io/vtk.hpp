@@ -127,42 +127,73 @@ inline void write_polydata(const std::string& path, std::size_t points, std::siz
 
 }  // namespace detail
 
-/// Write the particles as points with one vertex cell each (so ParaView's "Points" and "Point
-/// Gaussian" representations both work; use a Glyph filter scaled by "radius" for spheres).
-/// Point data: id (UInt64), radius, material (UInt32), velocity, angular_velocity, force, mass if
-/// the store has it, the policy fields temperature / heat_flow / fluid_force where declared, then
-/// every `extra` scalar (each must have one value per particle).
+namespace detail {
+
+/// The point data of the first n particle slots (see write_particles_vtp), added to `a`; returns
+/// the DataArray tags.
 template <class P>
-void write_particles_vtp(const std::string& path, const P& p, const std::vector<VtkScalar>& extra = {}) {
-  const std::size_t n = p.x.size();
+std::string particle_point_data(AppendedArrays& a, const P& p, std::size_t n, const std::vector<VtkScalar>& extra) {
+  auto add = [&](const std::string& name, const auto& v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if constexpr (std::is_same_v<T, Vec3>) {
+      static_assert(sizeof(Vec3) == 3 * sizeof(double) && std::is_standard_layout_v<Vec3>,
+                    "Vec3 must be three packed doubles to be written as one block");
+      return a.add(name, 3, reinterpret_cast<const double*>(v.data()), n);
+    } else {
+      return a.add(name, 1, v.data(), n);
+    }
+  };
+  std::string pd;
+  pd += add("id", p.id);
+  pd += add("radius", p.radius);
+  pd += add("material", p.material);
+  pd += add("velocity", p.v);
+  pd += add("angular_velocity", p.w);
+  pd += add("force", p.f);
+  if constexpr (requires { p.mass; }) pd += add("mass", p.mass);
+  // Policy-declared fields, only where the store has them (a cold scene has no temperature).
+  if constexpr (requires { P::template has<field::Temperature>; }) {
+    if constexpr (P::template has<field::Temperature>) pd += add("temperature", p.template get<field::Temperature>());
+    if constexpr (P::template has<field::HeatFlow>) pd += add("heat_flow", p.template get<field::HeatFlow>());
+    if constexpr (P::template has<field::FluidForce>) pd += add("fluid_force", p.template get<field::FluidForce>());
+  }
+  for (const VtkScalar& s : extra) pd += add(s.name, s.values);
+  return pd;
+}
+
+}  // namespace detail
+
+/// Write the first n particle slots as points with one vertex cell each (so ParaView's "Points"
+/// and "Point Gaussian" representations both work; use a Glyph filter scaled by "radius" for
+/// spheres). Point data: id (UInt64), radius, material (UInt32), velocity, angular_velocity,
+/// force, mass if the store has it, the policy fields temperature / heat_flow / fluid_force where
+/// declared, then every `extra` scalar (each must have n values). n = p.size() writes them all;
+/// a rank of a decomposed run writes its owned slots (parallel/output.hpp).
+template <class P>
+void write_particles_vtp(const std::string& path, const P& p, std::size_t n, const std::vector<VtkScalar>& extra = {}) {
+  if (n > p.x.size())
+    throw std::invalid_argument("burden::io::write_particles_vtp: " + std::to_string(n) + " slots asked of a store of " +
+                                std::to_string(p.x.size()));
   for (const VtkScalar& s : extra)
     if (s.values.size() != n)
       throw std::invalid_argument("burden::io::write_particles_vtp: array '" + s.name + "' has " +
                                   std::to_string(s.values.size()) + " values for " + std::to_string(n) +
                                   " particles");
   detail::AppendedArrays a;
-  std::string pd;
-  pd += a.add("id", p.id);
-  pd += a.add("radius", p.radius);
-  pd += a.add("material", p.material);
-  pd += a.add("velocity", p.v);
-  pd += a.add("angular_velocity", p.w);
-  pd += a.add("force", p.f);
-  if constexpr (requires { p.mass; }) pd += a.add("mass", p.mass);
-  // Policy-declared fields, only where the store has them (a cold scene has no temperature).
-  if constexpr (requires { P::template has<field::Temperature>; }) {
-    if constexpr (P::template has<field::Temperature>) pd += a.add("temperature", p.template get<field::Temperature>());
-    if constexpr (P::template has<field::HeatFlow>) pd += a.add("heat_flow", p.template get<field::HeatFlow>());
-    if constexpr (P::template has<field::FluidForce>) pd += a.add("fluid_force", p.template get<field::FluidForce>());
-  }
-  for (const VtkScalar& s : extra) pd += a.add(s.name, s.values);
-  const std::string pts = a.add("Points", p.x);
+  const std::string pd = detail::particle_point_data(a, p, n, extra);
+  const std::string pts = a.add("Points", 3, reinterpret_cast<const double*>(p.x.data()), n);
   std::vector<std::int64_t> conn(n), offs(n);
   std::iota(conn.begin(), conn.end(), std::int64_t{0});
   std::iota(offs.begin(), offs.end(), std::int64_t{1});
   std::string verts = a.add("connectivity", conn);
   verts += a.add("offsets", offs);
   detail::write_polydata(path, n, n, 0, pd, "", pts, verts, "", a);
+}
+
+/// Write every particle (see above).
+template <class P>
+void write_particles_vtp(const std::string& path, const P& p, const std::vector<VtkScalar>& extra = {}) {
+  write_particles_vtp(path, p, p.x.size(), extra);
 }
 
 namespace detail {
