@@ -6,7 +6,8 @@
 //   2. neighbour lists rebuilt only when some particle moved more than half the skin
 //      (positions wrapped, particles sorted by cell now and then; history survives both);
 //   3. contact forces and torques, each pair once (Newton's third law exactly), then walls;
-//   4. second half kick; a non-finite state stops the run and restores the last good state;
+//   4. second half kick; a non-finite state stops the run and restores the last good state (on
+//      ranks, parallel/domain.hpp: every rank, once the ranks agree);
 //   5. with gas (a drag law in the model): every coupling interval, porosity and drag to the mesh,
 //      one gas step, drag and pressure-gradient force back to the particles (fluid/coupling.hpp),
 //      held over the next interval. A scene without gas compiles none of it.
@@ -282,7 +283,13 @@ class Solver {
     (void)par;
     ++step_;
     time_ += settings_.dt;
-    if (bad != n2) fail(static_cast<std::size_t>(bad));
+    if (bad != n2) {
+      if (!settle_) fail(static_cast<std::size_t>(bad));
+      pending_ = failure_of(static_cast<std::size_t>(bad));  // parallel/: the ranks agree first
+    }
+    // parallel/: before a stage that communicates or a keep, every rank knows of a failure on any
+    // (otherwise the next step's exchange agrees, on the rebuild's reduction)
+    if (settle_ && stage_due()) settle_();
     // heat first: the gas's held heat is spent over its whole interval before the next exchange
     if constexpr (has_heat)
       if (step_ % static_cast<std::uint64_t>(settings_.heat.interval) == 0) thermal_update();
@@ -310,6 +317,43 @@ class Solver {
   /// (DomainSolver::add) that one rank refused undoes every rank's additions, ids included.
   std::uint64_t next_id() const noexcept { return next_id_; }
   void set_next_id(std::uint64_t id) noexcept { next_id_ = id; }
+  /// What a rank saw go non-finite, until the ranks agree (parallel/ only).
+  struct Failure {
+    std::uint64_t step = 0, id = 0;
+    std::string field;
+  };
+  /// A non-finite state on any rank stops every rank at the same step, restored to the same last
+  /// good state. `settle` (collective) makes the ranks agree on pending failures and, if any,
+  /// calls stop_on_failure(); the Solver calls it at the end of a step that runs a heat or gas
+  /// stage or keeps a good state, the driver at every other step's exchange (piggy-backed on its
+  /// reduction) and after its last step. `driver` keeps (false) or restores (true) the driver's
+  /// own state (slabs, ghost lists) with the good state. Without them a failure throws at once.
+  void set_failure_agreement(std::function<void()> settle, std::function<void(bool)> driver) {
+    settle_ = std::move(settle);
+    driver_state_ = std::move(driver);
+  }
+  /// This rank's failure the ranks have not agreed on yet (none: empty).
+  const std::optional<Failure>& failure_pending() const noexcept { return pending_; }
+  /// The ranks agreed that rank `first` failed (`f` what it saw): restore the last good state and
+  /// throw, this rank's own NonFiniteError if it failed, else RankFailureError naming `first`.
+  [[noreturn]] void stop_on_failure(int first, const Failure& f) {
+    const std::optional<Failure> mine = std::move(pending_);
+    pending_.reset();
+    restore_good_state();
+    const std::uint64_t good = good_ ? good_->step : 0;
+    if (mine) throw NonFiniteError(mine->step, mine->id, mine->field, good);
+    throw RankFailureError(first, f.step, f.id, f.field, good);
+  }
+  /// Keep the good state now (the driver, after it restarted the ranks from a checkpoint).
+  void keep_state() { keep_good_state(); }
+  /// Per material, the smallest and largest radius of the whole domain (every rank's particles;
+  /// INFINITY and 0 for a material nobody holds): the time-step analysis counts them with this
+  /// store's own, so that every rank picks the whole scene's dt (auto_dt) and checks an added
+  /// particle against the whole scene's sizes, as a serial run would. Empty: this store's only.
+  void set_scene_sizes(std::vector<double> rmin, std::vector<double> rmax) {
+    scene_rmin_ = std::move(rmin);
+    scene_rmax_ = std::move(rmax);
+  }
   /// With gas: the reductions that make each coupling step the whole domain's while this rank
   /// maps only its owned particles (fluid::SplitRanks; the mesh is replicated on every rank).
   void set_reduce_cells(fluid::SplitRanks ranks) requires(has_gas) { ranks_ = std::move(ranks); }
@@ -334,6 +378,8 @@ class Solver {
     settings_.dt = dt;
     p_ = std::move(p);
     exchange_ = {};
+    settle_ = {};
+    driver_state_ = {};
     ghost_begin_ = std::numeric_limits<std::size_t>::max();
     good_.reset();
     double rmax = 0;
@@ -362,6 +408,8 @@ class Solver {
     builds_since_sort_ = whole.builds_since_sort_;
     stats_ = whole.stats_;
     dt_report_ = whole.dt_report_;
+    dt_rmin_ = whole.dt_rmin_;  // the whole scene's sizes: an add is checked as the file's run would
+    dt_rmax_ = whole.dt_rmax_;
     prepared_ = whole.prepared_;
     if constexpr (has_gas) coupling_ = whole.coupling_;
     if constexpr (has_heat) {
@@ -371,6 +419,7 @@ class Solver {
     dirty_ = true;
     lists_ = {};
     good_.reset();
+    pending_.reset();
     if (prepared_) build_pair_table();
   }
   /// Whether the lists and first forces exist (prepare() has run, or a prepared run was loaded).
@@ -447,6 +496,8 @@ class Solver {
     if constexpr (has_heat) thermal_ = good_->thermal;
     time_ = good_->time;
     step_ = good_->step;
+    ghost_begin_ = good_->ghost_begin;
+    if (driver_state_) driver_state_(true);
     dirty_ = true;
   }
 
@@ -513,6 +564,7 @@ class Solver {
     sc.finish();
     Solver t = *this;  // read into a copy: a bad section leaves this solver as it was
     t.good_.reset();
+    t.pending_.reset();
     auto so = r.section("solver");
     so.get(t.time_, t.step_, t.next_id_, t.skin_, t.builds_since_sort_, t.prepared_, t.dirty_, t.stats_);
     so.finish();
@@ -586,6 +638,7 @@ class Solver {
     [[no_unique_address]] thermal_type thermal;
     double time;
     std::uint64_t step;
+    std::size_t ghost_begin;  ///< parallel/: the store's ghosts then
   };
 
   void validate_scene() {
@@ -698,6 +751,11 @@ class Solver {
       rmin[p_.material[i]] = std::min(rmin[p_.material[i]], p_.radius[i]);
       rmax[p_.material[i]] = std::max(rmax[p_.material[i]], p_.radius[i]);
     }
+    if (scene_rmin_.size() == nm && scene_rmax_.size() == nm)  // parallel/: the other ranks' sizes
+      for (std::size_t a = 0; a < nm; ++a) {
+        rmin[a] = std::min(rmin[a], scene_rmin_[a]);
+        rmax[a] = std::max(rmax[a], scene_rmax_[a]);
+      }
     if (extra) {
       rmin[extra->first] = std::min(rmin[extra->first], extra->second);
       rmax[extra->first] = std::max(rmax[extra->first], extra->second);
@@ -993,16 +1051,28 @@ class Solver {
 
   void keep_good_state() {
     if (settings_.keep_state_every == 0) return;
-    if (!good_) good_.emplace(GoodState{p_, lists_, coupling_, thermal_, time_, step_});
-    else *good_ = GoodState{p_, lists_, coupling_, thermal_, time_, step_};
+    if (!good_) good_.emplace(GoodState{p_, lists_, coupling_, thermal_, time_, step_, ghost_begin_});
+    else *good_ = GoodState{p_, lists_, coupling_, thermal_, time_, step_, ghost_begin_};
+    if (driver_state_) driver_state_(false);
+  }
+
+  Failure failure_of(std::size_t i) const {
+    const char* what = !isfinite(p_.x[i]) ? "position" : (!isfinite(p_.v[i]) ? "velocity" : "angular velocity");
+    return {step_, p_.id[i], what};
   }
 
   [[noreturn]] void fail(std::size_t i) {
-    const std::uint64_t id = p_.id[i];
-    const char* what = !isfinite(p_.x[i]) ? "position" : (!isfinite(p_.v[i]) ? "velocity" : "angular velocity");
-    const std::uint64_t at = step_;
+    const Failure f = failure_of(i);
     restore_good_state();
-    throw NonFiniteError(at, id, what, good_ ? good_->step : 0);
+    throw NonFiniteError(f.step, f.id, f.field, good_ ? good_->step : 0);
+  }
+
+  /// Whether this step (just counted) runs a heat or gas stage or keeps a good state.
+  bool stage_due() const noexcept {
+    bool due = settings_.keep_state_every && step_ % settings_.keep_state_every == 0;
+    if constexpr (has_heat) due = due || step_ % static_cast<std::uint64_t>(settings_.heat.interval) == 0;
+    if constexpr (has_gas) due = due || step_ % static_cast<std::uint64_t>(coupling_.settings().interval) == 0;
+    return due;
   }
 
   MaterialTable materials_;
@@ -1019,10 +1089,14 @@ class Solver {
   ContactStats stats_;
   TimeStepReport dt_report_;
   std::vector<double> dt_rmin_, dt_rmax_;  ///< per material, the sizes dt_report_ covers
+  std::vector<double> scene_rmin_, scene_rmax_;  ///< parallel/ only: the whole domain's sizes
   std::vector<std::string> warnings_;
   std::vector<std::vector<Vec3>> fbuf_, tbuf_;
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
+  std::function<void()> settle_;        ///< parallel/ only: the ranks agree on failures
+  std::function<void(bool)> driver_state_;  ///< parallel/ only: the driver's state kept / restored
+  std::optional<Failure> pending_;      ///< parallel/ only: a failure not yet agreed
   [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoCoupling> ranks_;  ///< parallel/ only
   [[no_unique_address]] std::conditional_t<has_heat, std::optional<heat::Halo>, detail::NoCoupling>
       heat_halo_;  ///< parallel/ only, with heat

@@ -51,6 +51,17 @@ if(TARGET burden::mpi)
     set_tests_properties("test_parallel_output_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
                          TIMEOUT 120 PROCESSORS ${np})
   endforeach()
+  # What the ranks must agree on besides the step: auto_dt's dt, the time-step checks of added
+  # particles, and a non-finite state on one rank restoring every rank to the same good state
+  add_executable(test_parallel_state_mpi mpi_state.cpp)
+  target_link_libraries(test_parallel_state_mpi PRIVATE burden::mpi burden_project_options)
+  foreach(np 1 2)
+    add_test(NAME "test_parallel_state_mpi: np${np}"
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:test_parallel_state_mpi> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties("test_parallel_state_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
+                         TIMEOUT 120 PROCESSORS ${np})
+  endforeach()
   if(TARGET burden::openmp)  # 2 ranks x 2 threads on a 4,320-sphere bed against a threaded serial run
     add_test(NAME "test_parallel_mpi: np2 omp"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}

@@ -21,6 +21,7 @@
 #include "gas_scene.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -216,9 +217,12 @@ void bed(const MpiComm& world, const fs::path& dir) {
   std::vector<fs::path> frames;
   std::vector<double> times;
   std::vector<std::vector<GatheredParticle>> states;
+  double write_s = 0;
   for (int k = 0; k < 2; ++k) {
     dom.run(1000);
+    const auto t0 = std::chrono::steady_clock::now();
     frames.push_back(out.particles(dom));
+    write_s = std::max(write_s, world.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
     times.push_back(dom.local().time());
     states.push_back(dom.gather());
   }
@@ -227,7 +231,8 @@ void bed(const MpiComm& world, const fs::path& dir) {
   if (rank == 0) {
     std::printf("bed: ranks %d, %zu particles, owned", np, c.specs.size());
     for (double n : owned) std::printf(" %.0f", n);
-    std::printf(", ghosts %lld\n", (long long)ghosts);
+    std::printf(", ghosts %lld; a frame written in %.1f ms at most (.pvtp %zu bytes)\n", (long long)ghosts, 1e3 * write_s,
+                static_cast<std::size_t>(fs::file_size(frames[0])));
     if (np > 1) check(ghosts > 0 && *std::min_element(owned.begin(), owned.end()) > 0, "bed: both ranks own particles, ghosts exist");
     const auto pvd = read_pvd(dir / "particles.pvd");
     check(pvd.size() == 2, "bed: particles.pvd lists both frames");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // burden: errors. Bad input throws ParameterError naming the parameter and its allowed range;
-// a run whose state goes non-finite throws NonFiniteError naming the step and the particle;
+// a run whose state goes non-finite throws NonFiniteError naming the step and the particle (on
+// the other ranks of a decomposed run RankFailureError, naming the rank too);
 // a checkpoint that cannot be read into this solver throws CheckpointError naming the section.
 #pragma once
 #include <cmath>
@@ -65,6 +66,24 @@ class NonFiniteError : public std::runtime_error {
   std::uint64_t step_, particle_id_;
   std::string field_;
   std::uint64_t restored_step_;
+};
+
+/// A run over several ranks (parallel/domain.hpp): another rank's state went non-finite, and
+/// every rank, this one too, rolled back to the same last good state. rank() is the rank that
+/// broke (the lowest, if several did), step(), particle_id() and field() what it saw there.
+class RankFailureError : public NonFiniteError {
+ public:
+  RankFailureError(int rank, std::uint64_t step, std::uint64_t particle_id, std::string field, std::uint64_t restored_step)
+      : NonFiniteError(step, particle_id, field, restored_step), rank_(rank),
+        what_("the state of rank " + std::to_string(rank) + " went non-finite at step " + std::to_string(step) +
+              ": particle id " + std::to_string(particle_id) + ", field '" + field +
+              "'; every rank was restored to the last good state (step " + std::to_string(restored_step) + ")") {}
+  int rank() const noexcept { return rank_; }
+  const char* what() const noexcept override { return what_.c_str(); }
+
+ private:
+  int rank_;
+  std::string what_;
 };
 
 /// An iterative solve (the gas phase's pressure-velocity coupling) did not converge. The solver

@@ -51,6 +51,14 @@
 // asks each rank about its owned particles; an add gives the serial run's ids (every rank adds
 // every spec, keeps its own); both rebuild the ghosts, and the next step's agreed rebuild drops
 // the removed pairs' histories; a spec refused on any rank is refused on all, nothing added.
+// One dt: every rank's time-step analysis counts the whole domain's sizes (Solver::set_scene_sizes),
+// so auto_dt picks the serial run's dt on every rank and an added particle is checked against the
+// whole scene. The last good state (Settings::keep_state_every) is kept at the same steps on every
+// rank, with this driver's slabs and ghost lists; a non-finite state on any rank restores every
+// rank to it and throws on every rank (that rank NonFiniteError, the others RankFailureError),
+// agreed on the exchange's rebuild reduction (no extra message on an ordinary step), at the end
+// of a step with a heat or gas stage or a keep, and at the end of each step()/run() call.
+// Output across ranks: parallel/output.hpp (a .vtp piece per rank, a .pvtp on rank 0).
 // Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
 // pressure solve), the slot study's screws and charger on ranks, OpenMP determinism across rank
 // counts.
@@ -156,9 +164,15 @@ class DomainSolver {
       for (std::size_t k = 0; k < particles.size(); ++k) mine[k] = owner_of(particles[k].x) == me;
       solver_.remove_if([&](std::size_t i) { return !mine[p.id[i]]; });
       build_ghosts();
+      // every rank's dt (auto_dt) and dt checks are the whole scene's: every rank has every spec
+      scene_sizes(particles.size(), [&](std::size_t k) { return particles[k].radius; },
+                  [&](std::size_t k) { return particles[k].material; }, false);
     }
     if constexpr (solver_type::has_gas)
       if (n > 1) set_up_gas();
+    // a non-finite state on any rank restores every rank to the same good state (kept at the
+    // same steps on every rank, with this driver's slabs and ghost lists)
+    if (n > 1) solver_.set_failure_agreement([this] { settle(); }, [this](bool restore) { driver_state(restore); });
     solver_.prepare();
     if (n > 1) solver_.set_exchange([this](bool need) { return exchange(need); });
     // heat: the thermal update's solve across the ranks
@@ -171,9 +185,17 @@ class DomainSolver {
   DomainSolver(const DomainSolver&) = delete;  // the Solver's hook points at this object
   DomainSolver& operator=(const DomainSolver&) = delete;
 
-  void step() { solver_.step(); }
+  /// One step, n steps. A non-finite state on any rank throws on every rank, all restored to the
+  /// same last good state (Settings::keep_state_every): the rank that saw it NonFiniteError, the
+  /// others RankFailureError naming it. Each call ends with the ranks agreeing on the last step
+  /// (one reduction per call: inside run() the steps' exchanges agree at no extra cost).
+  void step() {
+    solver_.step();
+    if (comm_.size() > 1) settle();
+  }
   void run(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n; ++k) solver_.step();
+    if (comm_.size() > 1 && n > 0) settle();
   }
 
   // ---- adding and removing particles during a run (charging, discharge; docs/scaling.md) ----
@@ -201,6 +223,8 @@ class DomainSolver {
     }
     solver_.set_ghost_begin(p.size());
     build_ghosts();  // collective: also after a throw, so no rank is left waiting
+    // the dt checks of later adds count the sizes left, as a serial run's
+    scene_sizes(owned(), [&](std::size_t i) { return p.radius[i]; }, [&](std::size_t i) { return p.material[i]; }, true);
     agree_refusal(e);
     return comm_.sum(static_cast<std::int64_t>(k));
   }
@@ -259,6 +283,8 @@ class DomainSolver {
     solver_.remove_if([&](std::size_t i) { return i >= no && !mine[p.id[i] - id0]; });
     solver_.set_ghost_begin(p.size());
     build_ghosts();
+    add_scene_sizes(specs.size(), [&](std::size_t k) { return specs[k].radius; },
+                    [&](std::size_t k) { return specs[k].material; });  // every rank has every spec
     return ids;
   }
 
@@ -709,6 +735,11 @@ class DomainSolver {
       if (periodic()) p.x[i] = global_.box.wrap(p.x[i]);
     }
     solver_.resume_from(*sh.whole, sh.settings);
+    {  // the file's every particle is on every rank: the whole scene's sizes without communication
+      const auto& wp = sh.whole->particles();
+      scene_sizes(wp.size(), [&](std::size_t i) { return wp.radius[i]; }, [&](std::size_t i) { return wp.material[i]; },
+                  false);
+    }
     sh.whole.reset();
     // gas: the replica, report and counters are the file's; the per-slot weights go (recomputed at
     // the next exchange) and rank 0 holds the domain's reaction, so that its sum over ranks is
@@ -724,7 +755,9 @@ class DomainSolver {
     if (!sh.pairs.empty() || !sh.walls.empty()) solver_.carry_history(std::move(sh.pairs), std::move(sh.walls));
     if (!solver_.prepared()) {
       build_ghosts();
-      solver_.prepare();
+      solver_.prepare();  // keeps the good state
+    } else {
+      solver_.keep_state();  // every rank the file's step, as a serial restart keeps it
     }
   }
 
@@ -756,7 +789,6 @@ class DomainSolver {
       s.box.lo[ax] = g.box.lo[ax] - depth_;
       s.box.hi[ax] = g.box.hi[ax] + depth_;
       s.sort_every = 0;       // the Solver never sorts with ghosts in the store anyway
-      s.keep_state_every = 0; // a restore on one rank alone would break the others' ghosts
     }
     return s;
   }
@@ -766,9 +798,95 @@ class DomainSolver {
   int down() const { const int r = comm_.rank() - 1; return r >= 0 ? r : (periodic() ? comm_.size() - 1 : -1); }
   bool periodic() const { return global_.box.periodic[opt_.axis]; }
 
+  // ---- a non-finite state on any rank stops every rank (Solver::set_failure_agreement) ----
+
+  /// The ranks agree on pending failures (one max reduction); with one, every rank stops.
+  void settle() {
+    const int n = comm_.size(), me = comm_.rank();
+    const auto f = comm_.max(static_cast<std::int64_t>(solver_.failure_pending() ? n - me : 0));
+    if (f > 0) fail_everywhere(n - static_cast<int>(f));
+  }
+  /// Rank `first` failed: its step, particle and field go to every rank (a broadcast, only
+  /// then), and every rank restores its good state and throws.
+  [[noreturn]] void fail_everywhere(int first) {
+    Buffer b;
+    if (comm_.rank() == first) {
+      const auto& f = *solver_.failure_pending();
+      Writer w(b);
+      w.put(f.step);
+      w.put(f.id);
+      b.insert(b.end(), f.field.begin(), f.field.end());
+    }
+    comm_.broadcast(b, first);
+    Reader r(b);
+    typename solver_type::Failure f;
+    f.step = r.template get<std::uint64_t>();
+    f.id = r.template get<std::uint64_t>();
+    f.field.assign(b.begin() + 2 * sizeof(std::uint64_t), b.end());
+    solver_.stop_on_failure(first, f);
+  }
+  /// This driver's part of the good state: the slabs, the ghost lists of the kept store, the
+  /// balancer's clock. Kept (false) and restored (true) with the Solver's.
+  void driver_state(bool restore) {
+    if (restore) {
+      slabs_ = kept_.slabs;
+      for (int d = 0; d < 2; ++d) {
+        send_[d] = kept_.send[d];
+        shift_[d] = kept_.shift[d];
+        ghost_from_[d] = kept_.ghost_from[d];
+      }
+      steps_ = kept_.steps;
+      last_balance_ = kept_.last_balance;
+      return;
+    }
+    kept_.slabs = slabs_;
+    for (int d = 0; d < 2; ++d) {
+      kept_.send[d] = send_[d];
+      kept_.shift[d] = shift_[d];
+      kept_.ghost_from[d] = ghost_from_[d];
+    }
+    kept_.steps = steps_;
+    kept_.last_balance = last_balance_;
+  }
+
+  /// Per material, the smallest and largest radius of n particles (radius(k), material(k)), over
+  /// every rank if `reduce` (collective: two max reductions per material), handed to the Solver's
+  /// time-step analysis (Solver::set_scene_sizes): every rank then picks the whole scene's dt at
+  /// prepare() (auto_dt) and checks an added particle against the whole scene's sizes.
+  template <class R, class M>
+  void scene_sizes(std::size_t n, R&& radius, M&& material, bool reduce) {
+    const std::size_t nm = solver_.materials().size();
+    scene_lo_.assign(nm, INFINITY);
+    scene_hi_.assign(nm, 0.0);
+    add_scene_sizes(n, radius, material, false);
+    if (reduce)
+      for (std::size_t a = 0; a < nm; ++a) {
+        scene_lo_[a] = -comm_.max(-scene_lo_[a]);
+        scene_hi_[a] = comm_.max(scene_hi_[a]);
+      }
+    solver_.set_scene_sizes(scene_lo_, scene_hi_);
+  }
+  /// The sizes of n more particles, known to every rank, counted in.
+  template <class R, class M>
+  void add_scene_sizes(std::size_t n, R&& radius, M&& material, bool set = true) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t a = material(k);
+      if (a >= scene_lo_.size()) continue;
+      scene_lo_[a] = std::min(scene_lo_[a], static_cast<double>(radius(k)));
+      scene_hi_[a] = std::max(scene_hi_[a], static_cast<double>(radius(k)));
+    }
+    if (set) solver_.set_scene_sizes(scene_lo_, scene_hi_);
+  }
+
   /// The hook: the ranks agree on a rebuild; then migrate and rebuild the ghosts, or refresh them.
   bool exchange(bool need) {
-    const bool any = comm_.max(static_cast<std::int64_t>(need)) > 0;
+    // one reduction agrees on the rebuild and on a failure at the last step: 2 (n - rank) + need
+    // (the max names the lowest failing rank; without one it is whether any rank needs a rebuild)
+    const int n = comm_.size(), me = comm_.rank();
+    const std::int64_t v =
+        comm_.max(2 * static_cast<std::int64_t>(solver_.failure_pending() ? n - me : 0) + (need ? 1 : 0));
+    if (v >= 2) fail_everywhere(n - static_cast<int>(v / 2));
+    const bool any = v > 0;
     ++steps_;
     if (!any) {
       refresh_ghosts();
@@ -1005,6 +1123,14 @@ class DomainSolver {
   std::uint64_t steps_ = 0, last_balance_ = 0, migrated_ = 0, rebalances_ = 0;
   double imbalance_ = 1.0;
   std::uint64_t heat_bytes_ = 0;
+  std::vector<double> scene_lo_, scene_hi_;  ///< m, per material: the whole domain's radius range
+  struct Kept {
+    Slabs slabs;
+    std::vector<std::uint32_t> send[2];
+    Vec3 shift[2];
+    std::size_t ghost_from[2] = {0, 0};
+    std::uint64_t steps = 0, last_balance = 0;
+  } kept_;  ///< this driver's part of the last good state
 };
 
 }  // namespace burden::parallel
