@@ -318,14 +318,14 @@ void good_state_gas(const MpiComm& world) {
 /// failure agreement: a bigger bed run STEPS steps (after settling) with keep_state_every 0, 1000
 /// and 100, as run(STEPS) and as STEPS step() calls (one more reduction each).
 void bench(int layers, int side, int steps, const MpiComm& world) {
-  for (std::uint64_t keep : {0, 1000, 100}) {
-    Scene c = bed(false, layers, side);
-    c.s.keep_state_every = keep;
-    DomainOptions opt;
-    opt.balance_every = 500;
-    DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
-    dom.run(1000);
-    for (int calls = 0; calls < 2; ++calls) {
+  for (std::uint64_t keep : {0, 1000, 100})
+    for (int calls = 0; calls < 2; ++calls) {  // each a fresh run over the same steps
+      Scene c = bed(false, layers, side);
+      c.s.keep_state_every = keep;
+      DomainOptions opt;
+      opt.balance_every = 500;
+      DomainSolver<Dem, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, opt);
+      dom.run(1000);
       world.barrier();
       const double c0 = dom.comm().comm_seconds();
       const auto t0 = std::chrono::steady_clock::now();
@@ -339,7 +339,6 @@ void bench(int layers, int side, int steps, const MpiComm& world) {
                     c.specs.size(), world.size(), (unsigned long long)keep, calls == 0 ? "run(n)" : "step() x n", steps,
                     wall, 1e6 * wall / steps, 100 * comm / wall);
     }
-  }
 }
 }  // namespace
 
