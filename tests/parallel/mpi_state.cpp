@@ -13,7 +13,9 @@
 //      run at that step; the run then goes on from it as the serial one does. Three ways the
 //      failure is agreed: at the next step's exchange (inside run()), at the end of a step()
 //      call, and at a keep step (the failed step is not kept);
-//   3. the same with gas (the failure agreed before the coupling step: no rank maps a NaN).
+//   3. the same with heat (a thermal update every step: the failure agreed before it; the thermal
+//      energy the serial run's at the good step) and with gas (agreed before the coupling step:
+//      no rank maps a NaN).
 #include <burden/burden.hpp>
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
@@ -289,6 +291,50 @@ void good_state(const MpiComm& world) {
   }
 }
 
+struct Warm {
+  using contact = contact::ThesisLaw;
+  using heat = heat::Transfer<heat::StaticConduction>;
+};
+
+/// The bed with heat (a thermal update every step, its conjugate gradient across the ranks): the
+/// failure agreed at the end of its step, before the thermal update reads the NaN.
+void good_state_heat(const MpiComm& world) {
+  const int rank = world.rank(), np = world.size();
+  Scene c = bed(false);
+  c.s.keep_state_every = 100;
+  c.mt = MaterialTable{};
+  Material m;
+  m.youngs_modulus = 1e6;
+  m.friction = 0.4;
+  m.rolling_friction = 1e-4;
+  m.conductivity = 200.0;
+  m.heat_capacity = 10.0;
+  c.mt.add(m);
+  for (auto& sp : c.specs) sp.temperature = 400.0 + 2000.0 * (0.2 - sp.x.y);  // hot at the bottom
+  const double tol = np == 1 ? 0.0 : 1e-9;
+  Snap ref;
+  double e_ref = 0;
+  if (rank == 0) {
+    Solver<Warm> s(c.mt, c.walls, c.s);
+    for (const auto& sp : c.specs) s.add_particle(sp);
+    s.run(200);
+    ref = snap_serial(s);
+    const auto& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) e_ref += p.mass[i] * m.heat_capacity * p.template get<field::Temperature>()[i];
+  }
+  ref.step = 200;
+  DomainSolver<Warm, MpiComm> dom(world, c.mt, c.walls, c.s, c.specs, cut_at(0.03, c, np));
+  dom.run(249);
+  if (rank == 0) std::printf("good state with heat: ranks %d, %zu particles, a thermal update every step\n", np, c.specs.size());
+  failure("heat, before a thermal update", dom, [&] { dom.run(10); }, 250, ref, c.s.box, world, tol);
+  const double e = dom.thermal_energy();
+  if (rank == 0) {
+    std::printf("  heat: thermal energy after the restore %.12e J (serial at step 200 %.12e J)\n", e, e_ref);
+    check(std::abs(e - e_ref) <= 1e-12 * e_ref, "heat: the thermal energy is the serial run's at the good step", rank);
+  }
+  dom.run(50);  // on together
+}
+
 void good_state_gas(const MpiComm& world) {
   using M = test::GasDem;
   const int rank = world.rank(), np = world.size();
@@ -353,6 +399,7 @@ int main(int argc, char** argv) {
   try {
     auto_dt(world);
     good_state(world);
+    good_state_heat(world);
     good_state_gas(world);
   } catch (const std::exception& e) {
     std::printf("rank %d: exception: %s\n", rank, e.what());
