@@ -11,7 +11,9 @@
 //      .vti written once by rank 0 (gas.pvd), read back equal to the replica; a TotalsCsv
 //      written by rank 0 only: one row per call (not one per rank), its values the reductions
 //      (totals(), thermal_energy(), an extra column summed over ranks);
-//   3. a folder that does not exist: every rank throws, none hangs.
+//   3. a folder that does not exist: every rank throws, none hangs;
+//   4. DomainOutput in a checkpoint: a restart goes on with the next frame, the .pvd holds the
+//      frames up to the checkpoint and the new one.
 #include <burden/burden.hpp>
 #include <burden/io/vtk_grid.hpp>
 #include <burden/parallel/domain.hpp>
@@ -218,7 +220,10 @@ void bed(const MpiComm& world, const fs::path& dir) {
   std::vector<double> times;
   std::vector<std::vector<GatheredParticle>> states;
   double write_s = 0;
+  const std::string ck = (dir / "ck.bin").string();
   for (int k = 0; k < 2; ++k) {
+    if (k == 1)  // a checkpoint between the frames: the restart below goes on with frame 1
+      dom.save(ck, [&](io::CheckpointWriter& w) { out.save(w.section("app:out")); });
     dom.run(1000);
     const auto t0 = std::chrono::steady_clock::now();
     frames.push_back(out.particles(dom));
@@ -244,6 +249,26 @@ void bed(const MpiComm& world, const fs::path& dir) {
                   {"id", "radius", "material", "velocity", "angular_velocity", "force", "mass"});
     // the state moved between the frames: the files are not one frame written twice
     check(states[0][0].x.y != states[1][0].x.y, "bed: the frames differ");
+  }
+  // a restart from the checkpoint (after the checks above: it writes frame 1 again)
+  {
+    DomainSolver<Dem, MpiComm> again(world, c.mt, c.walls, c.s, {}, opt);
+    DomainOutput<Dem, MpiComm> out2(world, dir.string());
+    again.load(ck, [&](const io::CheckpointReader& r) {
+      auto in = r.section("app:out");
+      out2.load(in);
+      in.finish();
+    });
+    again.run(1000);
+    const fs::path f1 = out2.particles(again);
+    const auto g1 = again.gather();
+    if (rank == 0) {
+      const auto pvd = read_pvd(dir / "particles.pvd");
+      check(pvd.size() == 2 && pvd[0].second == frames[0].filename().string() && pvd[0].first == times[0] &&
+                f1 == frames[1] && pvd[1].second == frames[1].filename().string() && pvd[1].first == again.local().time(),
+            "bed: after a restart the .pvd holds frame 0 from the checkpoint and frame 1 written again");
+      check_frame("bed frame 1 after the restart", f1, again, g1, c.specs.size(), np, {"id", "velocity"});
+    }
   }
 }
 

@@ -11,7 +11,8 @@
 //     the serial writer (io/vtk_gas.hpp).
 //   * CSV: RootCsv is a CsvWriter on rank 0 only; TotalsCsv writes rows of reductions over the
 //     ranks (DomainSolver::totals(), thermal_energy() with heat, and the caller's own sums).
-//   * DomainOutput ties these into .pvd time series (particles.pvd of .pvtp files, gas.pvd).
+//   * DomainOutput ties these into .pvd time series (particles.pvd of .pvtp files, gas.pvd), which
+//     a checkpoint carries (save/load in DomainSolver::save/load's extra sections).
 // Every call here is collective (each rank calls it, in the same order). A write that fails on
 // any rank throws on every rank: the failing rank its own exception, the others a
 // std::runtime_error naming the failing rank and its message (one max reduction per file
@@ -261,7 +262,48 @@ class DomainOutput {
   const std::string& dir() const noexcept { return dir_; }
   std::size_t frames() const noexcept { return frames_; }
 
+  /// Checkpoints: the frame counts and the .pvd entries, in a section of the program's own. Put
+  /// save() in DomainSolver::save's `extra` (rank 0 runs it) and load() in DomainSolver::load's
+  /// (every rank runs it): a restarted run goes on with the next frame, its .pvd files rewritten
+  /// with the entries up to the checkpoint (rank 0; the other ranks read past them).
+  template <class Out>
+  void save(Out& out) const {
+    out.put(static_cast<std::uint64_t>(frames_), static_cast<std::uint64_t>(gas_frames_));
+    if (!particles_)
+      throw std::logic_error("burden::parallel::DomainOutput::save: rank 0 writes the checkpoint; this is rank " +
+                             std::to_string(comm_.rank()));
+    particles_->save(out);
+    if constexpr (Solver<Model>::has_gas) gas_->save(out);
+  }
+  template <class In>
+  void load(In& in) {
+    std::uint64_t f = 0, g = 0;
+    in.get(f, g);
+    if (particles_) {
+      particles_->load(in);
+      if constexpr (Solver<Model>::has_gas) gas_->load(in);
+    } else {
+      skip_series(in);
+      if constexpr (Solver<Model>::has_gas) skip_series(in);
+    }
+    frames_ = static_cast<std::size_t>(f);
+    gas_frames_ = static_cast<std::size_t>(g);
+  }
+
  private:
+  /// Past one io::VtkSeries::save() (its layout: a count, then time, file, part per entry).
+  template <class In>
+  static void skip_series(In& in) {
+    const auto n = in.template read<std::uint64_t>();
+    if (n > in.left()) in.fail("truncated: " + std::to_string(n) + " series entries do not fit the section");
+    for (std::uint64_t k = 0; k < n; ++k) {
+      double t;
+      std::string file;
+      int part;
+      in.get(t, file, part);
+    }
+  }
+
   C comm_;
   std::string dir_, name_;
   std::optional<io::VtkSeries> particles_, gas_;  ///< rank 0 only
