@@ -40,6 +40,16 @@ if(TARGET burden::mpi)
     set_tests_properties("test_parallel_addrm_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
                          TIMEOUT 180 PROCESSORS ${np})
   endforeach()
+  # The gas mesh split in bands of rows over the ranks: the SIMPLEC solve against the whole mesh's
+  add_executable(test_parallel_gas_mpi mpi_gas.cpp)
+  target_link_libraries(test_parallel_gas_mpi PRIVATE burden::mpi burden_project_options)
+  foreach(np 1 2 3)
+    add_test(NAME "test_parallel_gas_mpi: np${np}"
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:test_parallel_gas_mpi> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties("test_parallel_gas_mpi: np${np}" PROPERTIES LABELS mpi ENVIRONMENT "${_mpi_env}"
+                         TIMEOUT 120 PROCESSORS ${np})
+  endforeach()
   if(TARGET burden::openmp)  # 2 ranks x 2 threads on a 4,320-sphere bed against a threaded serial run
     add_test(NAME "test_parallel_mpi: np2 omp"
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}

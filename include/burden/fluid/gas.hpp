@@ -23,7 +23,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -35,6 +37,7 @@
 #include "../core/vec3.hpp"
 #include "../heat/wall.hpp"
 #include "grid.hpp"
+#include "split.hpp"
 
 namespace burden::fluid {
 
@@ -136,16 +139,33 @@ struct GasSolveReport {
   double heat_from_walls = 0.0;    ///< given by the walls to the gas
 };
 
-template <int D>
+/// `Part`: how the mesh is shared among ranks (fluid/split.hpp): WholeGrid (the default, serial)
+/// or RowSplit (bands of cell rows along y, halos, Krylov solves across the ranks). With a split,
+/// every call that advances or measures the gas is collective, and a rank's arrays hold valid
+/// values only in its rows and their halos (gathered() assembles a whole field).
+template <int D, class Part = WholeGrid>
 class GasSolver {
  public:
   using grid_type = Cartesian<D>;
+  using part_type = Part;
   using SpMat = Eigen::SparseMatrix<double>;
+  static constexpr bool split = Part::split;
 
   GasSolver() = default;
-  GasSolver(grid_type grid, GasSettings settings) : g_(std::move(grid)), s_(std::move(settings)) {
+  GasSolver(grid_type grid, GasSettings settings, Part part = {})
+      : g_(std::move(grid)), s_(std::move(settings)), part_(std::move(part)) {
     s_.gas.validate();
     s_.solver.validate();
+    part_.bind(g_.n(1));
+    if constexpr (split) {
+      j0_ = part_.lo();
+      j1_ = part_.hi();
+      if (s_.energy)
+        throw ParameterError("gas.energy", "parameter 'gas.energy' is not solved on a split mesh yet; allowed: false "
+                                           "(or the whole mesh on each rank)");
+    } else {
+      j1_ = g_.n(1);
+    }
     const std::size_t nc = g_.size();
     for (int a = 0; a < 3; ++a) require("gas.gravity", s_.gravity[a], Range::finite(), "m/s^2");
     if (!std::isnan(s_.wall_temperature)) require("gas.wall_temperature", s_.wall_temperature, Range::temperature(), "K");
@@ -190,9 +210,16 @@ class GasSolver {
   GasSolveReport advance(double dt, double time) {
     require("gas time step", dt, Range::positive(), "s");
     time_ = time;
+    // the inputs a rank set in its own rows, copied into its neighbours' halos
+    if constexpr (split) {
+      std::vector<std::vector<double>*> in{&eps_, &beta_, &T_};
+      for (int a = 0; a < D; ++a) in.push_back(&beta_v_[a]);
+      halo(in, -1, 2);
+    }
     // the first void fraction has no history: particles present from the start displace no gas
     if (!started_) { eps_old_ = eps_; started_ = true; }
     update_inlets(time);
+    if constexpr (split) halo_velocity();
     const auto saved_u = u_;
     const auto saved_p = p_, saved_rho = rho_;
     rho_eps_old_.resize(g_.size());
@@ -204,12 +231,13 @@ class GasSolver {
       fluxes();
       double du = 0.0;
       for (int a = 0; a < D; ++a) du = std::max(du, momentum(a, dt));
+      du = part_.max(du);
       fluxes();
       pressure_correction(dt);
       fluxes();
       r.iterations = it;
       r.velocity_residual = du / ref_u;
-      r.mass_residual = imbalance_sum(dt) / ref_m;
+      r.mass_residual = part_.sum(imbalance_sum(dt)) / ref_m;
       if (!std::isfinite(r.mass_residual) || !std::isfinite(r.velocity_residual)) break;
       if (r.mass_residual < s_.solver.mass_tolerance && r.velocity_residual < s_.solver.velocity_tolerance) {
         balance(dt, r);
@@ -278,12 +306,13 @@ class GasSolver {
     return gp;
   }
 
-  /// Mass flow into the mesh through the inlets now, kg/s.
+  /// Mass flow into the mesh through the inlets now, kg/s (split: through this rank's faces).
   double inlet_mass_flow() const {
     double m = 0;
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < u_[a].size(); ++f)
+      for_owned(a, [&](std::size_t f) {
         if (role_[a][f] == Role::inlet) m += std::abs(flux_[a][f]);
+      });
     return m;
   }
 
@@ -321,13 +350,260 @@ class GasSolver {
   /// Per-cell mass imbalance of the current fields, kg/s (for tests: zero when converged).
   std::vector<double> mass_imbalance(double dt) const {
     std::vector<double> out(g_.size(), 0.0);
-    for (std::size_t c = 0; c < g_.size(); ++c)
+    for_owned(-1, [&](std::size_t c) {
       if (!g_.masked(c)) out[c] = cell_imbalance(c, dt);
+    });
     return out;
+  }
+
+  // ---- the split (fluid/split.hpp) ----
+  const Part& part() const noexcept { return part_; }
+  /// This rank's cell rows along y, [begin, end) (the whole mesh without a split).
+  int row_begin() const noexcept { return j0_; }
+  int row_end() const noexcept { return j1_; }
+  /// A whole field from the ranks' owned values (collective with a split; a copy without):
+  /// `axis` -1 for a cell field, a for the faces normal to a.
+  std::vector<double> gathered(const std::vector<double>& field, int axis = -1) const {
+    if constexpr (!split) {
+      return field;
+    } else {
+      std::vector<double> out(field.size(), 0.0);
+      for_owned(axis, [&](std::size_t e) { out[e] = field[e]; });
+      part_.sum_in_place(out);
+      return out;
+    }
   }
 
  private:
   enum class Role : std::uint8_t { closed, interior, inlet, outlet };
+
+  // ---- the rows this rank works on (all of them without a split) ----
+  /// One past the last owned row of a field (axis -1: cells, a: faces normal to a); the last
+  /// rank also owns the y-faces on the mesh's top.
+  int own_hi(int axis) const noexcept { return j1_ + (axis == 1 && j1_ == g_.n(1) ? 1 : 0); }
+  /// f(element) for the elements of a field in rows [jlo, jhi) along y (clipped to the mesh), in
+  /// ascending order (over every row: the serial loops' order).
+  template <class F>
+  void for_rows(int axis, int jlo, int jhi, F&& f) const {
+    const int nx = g_.n(0) + (axis == 0), ny = g_.n(1) + (axis == 1);
+    const int nz = D == 3 ? g_.n(2) + (axis == 2) : 1;
+    jlo = std::max(jlo, 0);
+    jhi = std::min(jhi, ny);
+    if (jlo >= jhi) return;
+    for (int k = 0; k < nz; ++k) {
+      const std::size_t b = (std::size_t(k) * ny + jlo) * nx, e = (std::size_t(k) * ny + jhi) * nx;
+      for (std::size_t i = b; i < e; ++i) f(i);
+    }
+  }
+  template <class F>
+  void for_owned(int axis, F&& f) const { for_rows(axis, j0_, own_hi(axis), std::forward<F>(f)); }
+
+  // the linear systems' numbering: field a < D the faces normal to a, field D the cells. Without
+  // a split, the unknown's number; with one, this rank's owned unknowns first, then the ghosts
+  // (one row below, one above) its rows' stencils reach.
+  int local(int field, int unknown) const noexcept {
+    if constexpr (split) return lay_[field].local[unknown];
+    else return unknown;
+  }
+  int rows_of(int field) const noexcept {
+    if constexpr (split) return lay_[field].n_own;
+    else return field == D ? n_cells_open_ : n_unknown_[field];
+  }
+  int cols_of(int field) const noexcept {
+    if constexpr (split) return lay_[field].n_own + lay_[field].n_ghost;
+    else return rows_of(field);
+  }
+
+  struct Layout {
+    int n_own = 0, n_ghost = 0;
+    std::vector<int> local;             // by unknown: index in this rank's vectors, -1 if absent
+    std::vector<int> send_lo, send_hi;  // owned entries the rank below / above reads as ghosts
+    int ghost_lo = 0, ghost_hi = 0;     // first ghost from below / from above
+  };
+  void make_layouts() {
+    for (int fld = 0; fld <= D; ++fld) {
+      const int axis = fld == D ? -1 : fld;
+      const std::vector<int>& unk = fld == D ? cell_unknown_ : unknown_[fld];
+      Layout& L = lay_[fld];
+      L = Layout{};
+      L.local.assign(fld == D ? n_cells_open_ : n_unknown_[fld], -1);
+      int n = 0;
+      auto add = [&](std::size_t e) { if (unk[e] >= 0) L.local[unk[e]] = n++; };
+      const int hi = own_hi(axis);
+      for_rows(axis, j0_, hi, add);
+      L.n_own = L.ghost_lo = n;
+      for_rows(axis, j0_ - 1, j0_, add);
+      L.ghost_hi = n;
+      for_rows(axis, hi, hi + 1, add);
+      L.n_ghost = n - L.n_own;
+      if (part_.below() >= 0)
+        for_rows(axis, j0_, j0_ + 1, [&](std::size_t e) { if (unk[e] >= 0) L.send_lo.push_back(L.local[unk[e]]); });
+      if (part_.above() >= 0)
+        for_rows(axis, hi - 1, hi, [&](std::size_t e) { if (unk[e] >= 0) L.send_hi.push_back(L.local[unk[e]]); });
+    }
+  }
+
+  // ---- halos: fields copied from the neighbours' owned rows (one message each way) ----
+  struct HaloField {
+    std::vector<double>* v;
+    int axis;   // -1 cells, a faces normal to a
+    int width;  // rows
+  };
+  void halo(const std::vector<HaloField>& fields) {
+    std::vector<double> up, down, from_below, from_above;
+    for (const HaloField& h : fields) {
+      const int hi = own_hi(h.axis);
+      if (part_.above() >= 0) for_rows(h.axis, hi - h.width, hi, [&](std::size_t e) { up.push_back((*h.v)[e]); });
+      if (part_.below() >= 0) for_rows(h.axis, j0_, j0_ + h.width, [&](std::size_t e) { down.push_back((*h.v)[e]); });
+    }
+    part_.swap(up, down, from_below, from_above);
+    std::size_t k = 0, m = 0;
+    for (const HaloField& h : fields) {
+      const int hi = own_hi(h.axis);
+      for_rows(h.axis, j0_ - h.width, j0_, [&](std::size_t e) { (*h.v)[e] = from_below.at(k++); });
+      for_rows(h.axis, hi, hi + h.width, [&](std::size_t e) { (*h.v)[e] = from_above.at(m++); });
+    }
+    if (k != from_below.size() || m != from_above.size())
+      throw std::logic_error("burden: gas halo exchange: the neighbours' rows do not match");
+  }
+  void halo(const std::vector<std::vector<double>*>& cells_or_faces, int axis, int width) {
+    std::vector<HaloField> h;
+    for (auto* v : cells_or_faces) h.push_back({v, axis, width});
+    halo(h);
+  }
+  void halo_faces(const std::vector<std::vector<double>*>& per_axis) {
+    std::vector<HaloField> h;
+    for (int a = 0; a < D; ++a) h.push_back({per_axis[a], a, 1});
+    halo(h);
+  }
+  void halo_velocity() {
+    std::vector<std::vector<double>*> u;
+    for (int a = 0; a < D; ++a) u.push_back(&u_[a]);
+    halo_faces(u);
+  }
+  /// A vector of a split system's numbering: its ghosts from the neighbours' owned entries.
+  void exchange(int fld, Eigen::VectorXd& x) const {
+    const Layout& L = lay_[fld];
+    std::vector<double> up, down, from_below, from_above;
+    for (int i : L.send_hi) up.push_back(x[i]);
+    for (int i : L.send_lo) down.push_back(x[i]);
+    part_.swap(up, down, from_below, from_above);
+    if (from_below.size() != std::size_t(L.ghost_hi - L.ghost_lo) ||
+        from_above.size() != std::size_t(L.n_own + L.n_ghost - L.ghost_hi))
+      throw std::logic_error("burden: gas split solve: the neighbours' ghosts do not match");
+    for (std::size_t k = 0; k < from_below.size(); ++k) x[L.ghost_lo + static_cast<int>(k)] = from_below[k];
+    for (std::size_t k = 0; k < from_above.size(); ++k) x[L.ghost_hi + static_cast<int>(k)] = from_above[k];
+  }
+
+  // ---- Krylov solves across the ranks: dot products summed, ghosts exchanged per product ----
+  /// BiCGSTAB with a diagonal preconditioner (the serial solve's method) on the momentum system
+  /// of field a; the same iterations on every rank (the reductions agree). Returns the solution
+  /// in the split numbering; NaN where it breaks down (the SIMPLEC loop then fails cleanly).
+  Eigen::VectorXd split_bicgstab(int fld, const SpMat& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x0,
+                                 double tol, int max_it) const {
+    const int n = lay_[fld].n_own, nt = n + lay_[fld].n_ghost;
+    auto dot = [&](const Eigen::VectorXd& u, const Eigen::VectorXd& v) { return part_.sum(u.head(n).dot(v.head(n))); };
+    Eigen::VectorXd inv = Eigen::VectorXd::Ones(n);
+    for (int k = 0; k < A.outerSize(); ++k)
+      for (SpMat::InnerIterator it(A, k); it; ++it)
+        if (it.row() == it.col() && it.value() != 0.0) inv[it.row()] = 1.0 / it.value();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(nt), y = Eigen::VectorXd::Zero(nt), z = Eigen::VectorXd::Zero(nt);
+    x.head(n) = x0;
+    auto apply = [&](Eigen::VectorXd& in, Eigen::VectorXd& out) { exchange(fld, in); out = A * in; };
+    Eigen::VectorXd r(n), v = Eigen::VectorXd::Zero(n), p = Eigen::VectorXd::Zero(n), s(n), t(n);
+    apply(x, r);
+    r = b - r;
+    const double b2 = dot(b, b);
+    auto& st = part_.stats();
+    ++st.momentum_solves;
+    if (b2 == 0.0) return Eigen::VectorXd::Zero(nt);
+    const double tol2 = tol * tol * b2, tiny = std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
+    Eigen::VectorXd r0 = r;
+    double r2 = dot(r, r), r0_2 = r2, rho = 1, alpha = 1, w = 1;
+    int i = 0;
+    while (r2 > tol2 && i < max_it) {
+      const double rho_old = rho;
+      rho = dot(r0, r);
+      if (std::abs(rho) < tiny * r0_2) {  // r0 nearly orthogonal to r: restart from the true residual
+        apply(x, r);
+        r = b - r;
+        r0 = r;
+        rho = r0_2 = dot(r, r);
+      }
+      const double beta = (rho / rho_old) * (alpha / w);
+      p = r + beta * (p - w * v);
+      y.head(n) = inv.cwiseProduct(p);
+      apply(y, v);
+      alpha = rho / dot(r0, v);
+      s = r - alpha * v;
+      z.head(n) = inv.cwiseProduct(s);
+      apply(z, t);
+      const double tt = dot(t, t);
+      w = tt > 0.0 ? dot(t, s) / tt : 0.0;
+      x.head(n) += alpha * y.head(n) + w * z.head(n);
+      r = s - w * t;
+      r2 = dot(r, r);
+      ++i;
+    }
+    st.momentum_iterations += static_cast<std::uint64_t>(i);
+    if (!std::isfinite(r2)) x.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return x;
+  }
+
+  /// Conjugate gradients on the pressure correction, preconditioned by this rank's block solved
+  /// exactly (SimplicialLDLT; incomplete Cholesky above direct_limit cells): block Jacobi across
+  /// the ranks, so one rank converges in one iteration. Returns the correction with its ghosts.
+  Eigen::VectorXd split_cg(const SpMat& A, const Eigen::VectorXd& b, double tol, int max_it) {
+    const Layout& L = lay_[D];
+    const int n = L.n_own, nt = n + L.n_ghost;
+    const SpMat block = A.leftCols(n);
+    using IC = Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+    IC ic;
+    const bool direct = n <= direct_limit;
+    if (n > 0) {
+      if (direct) {
+        if (!ldlt_.ready) { ldlt_.solver.analyzePattern(block); ldlt_.ready = true; }
+        ldlt_.solver.factorize(block);
+      } else {
+        ic.compute(block);
+      }
+    }
+    auto precondition = [&](const Eigen::VectorXd& r) -> Eigen::VectorXd {
+      if (n == 0) return r;
+      if (direct) return ldlt_.solver.solve(r);
+      return ic.solve(r);
+    };
+    auto& st = part_.stats();
+    ++st.pressure_solves;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(nt), p = Eigen::VectorXd::Zero(nt), q(n);
+    Eigen::VectorXd r = b, z = precondition(r);
+    std::vector<double> sums{r.dot(r), r.dot(z)};
+    part_.sum_in_place(sums);
+    const double b2 = sums[0], tol2 = tol * tol * b2;
+    double r2 = sums[0], rz = sums[1];
+    p.head(n) = z;
+    int i = 0;
+    while (r2 > tol2 && i < max_it) {
+      exchange(D, p);
+      q = A * p;
+      const double alpha = rz / part_.sum(p.head(n).dot(q));
+      x.head(n) += alpha * p.head(n);
+      r -= alpha * q;
+      z = precondition(r);
+      sums = {r.dot(r), r.dot(z)};
+      part_.sum_in_place(sums);
+      r2 = sums[0];
+      const double beta = sums[1] / rz;
+      rz = sums[1];
+      p.head(n) = z + beta * p.head(n);
+      ++i;
+    }
+    st.pressure_iterations += static_cast<std::uint64_t>(i);
+    if (!std::isfinite(r2) || (n > 0 && direct && ldlt_.solver.info() != Eigen::Success))
+      x.setConstant(std::numeric_limits<double>::quiet_NaN());
+    exchange(D, x);  // the faces between ranks correct with both cells
+    return x;
+  }
 
   // ---- set-up ----
   void classify_faces() {
@@ -399,6 +675,7 @@ class GasSolver {
     cell_unknown_.assign(g_.size(), -1);
     for (std::size_t c = 0; c < g_.size(); ++c)
       if (!g_.masked(c)) cell_unknown_[c] = n_cells_open_++;
+    if constexpr (split) make_layouts();
   }
 
   /// Start from the discrete hydrostatic state below the outlet (exactly at rest): each column
@@ -432,13 +709,13 @@ class GasSolver {
 
   void update_inlets(double time) {
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < g_.faces(a); ++f) {
-        if (role_[a][f] != Role::inlet) continue;
+      for_owned(a, [&](std::size_t f) {
+        if (role_[a][f] != Role::inlet) return;
         const Inlet& in = s_.inlets[inlet_of_[a][f]];
         const double U = time >= in.start_time ? in.velocity : 0.0;
         const std::size_t c = inner_cell(a, f);
         u_[a][f] = (in.high_side ? -U : U) / eps_[c];  // stored interstitial, like every face
-      }
+      });
   }
 
   // ---- geometry helpers ----
@@ -487,13 +764,15 @@ class GasSolver {
     return v * g_.volume();
   }
 
+  /// Mass fluxes through the faces (split: the owned ones and the halo's, from the halo's
+  /// fields; the outermost halo rows read cells past it and are never used).
   void fluxes() {
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < u_[a].size(); ++f) {
-        if (role_[a][f] == Role::closed) { flux_[a][f] = 0.0; continue; }
+      for_rows(a, j0_ - 2, own_hi(a) + 2, [&](std::size_t f) {
+        if (role_[a][f] == Role::closed) { flux_[a][f] = 0.0; return; }
         const double e = role_[a][f] == Role::inlet ? eps_[inner_cell(a, f)] : face_field(a, f, eps_);
         flux_[a][f] = face_rho(a, f) * e * u_[a][f] * face_area_open(a, f);
-      }
+      });
   }
 
   /// Net mass outflow plus storage of cell c, kg/s.
@@ -507,31 +786,38 @@ class GasSolver {
     }
     return m;
   }
+  /// Summed |imbalance| over this rank's cells (the caller sums over ranks).
   double imbalance_sum(double dt) const noexcept {
     double s = 0;
-    for (std::size_t c = 0; c < g_.size(); ++c)
+    for_owned(-1, [&](std::size_t c) {
       if (!g_.masked(c)) s += std::abs(cell_imbalance(c, dt));
+    });
     return s;
   }
 
   double reference_mass_flow() const {
     double m = 0;
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < u_[a].size(); ++f)
+      for_owned(a, [&](std::size_t f) {
         if (role_[a][f] == Role::inlet) {
           const std::size_t c = inner_cell(a, f);
           m += std::abs(face_rho(a, f) * eps_[c] * u_[a][f]) * face_area_open(a, f);
         }
+      });
     // no inflow: measure against 1 mm/s through the outlet
     double area = 0;
-    for (std::size_t f = 0; f < g_.faces(s_.outlet.axis); ++f)
+    for_owned(s_.outlet.axis, [&](std::size_t f) {
       if (role_[s_.outlet.axis][f] == Role::outlet) area += face_area_open(s_.outlet.axis, f);
+    });
+    m = part_.sum(m);
+    area = part_.sum(area);
     return std::max(m, 1e-3 * s_.gas.rho(s_.outlet.pressure, s_.gas.temperature) * area);
   }
   double reference_velocity() const {
     double u = 1e-3;
     for (int a = 0; a < D; ++a)
-      for (double x : u_[a]) u = std::max(u, std::abs(x));
+      for_owned(a, [&](std::size_t f) { u = std::max(u, std::abs(u_[a][f])); });
+    u = part_.max(u);
     return u;
   }
 
@@ -566,16 +852,16 @@ class GasSolver {
 
   /// Assemble and solve the momentum equation of component a; returns max |u_new - u_prev|.
   double momentum(int a, double dt) {
-    const int n = n_unknown_[a];
     dcoef_[a].assign(u_[a].size(), 0.0);
-    if (n == 0) return 0.0;
+    if (n_unknown_[a] == 0) return 0.0;  // the whole mesh's count: every rank returns here or none
+    const int n = rows_of(a);
     trip_.clear();
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), guess(n);
     const double mu = s_.gas.viscosity, alpha = s_.solver.relax_velocity;
     const double V = g_.volume();
-    for (std::size_t f = 0; f < u_[a].size(); ++f) {
-      const int row = unknown_[a][f];
-      if (row < 0) continue;
+    for_owned(a, [&](std::size_t f) {
+      if (unknown_[a][f] < 0) return;
+      const int row = local(a, unknown_[a][f]);
       const auto q = g_.face_ijk(a, f);
       const bool has_lo = q[a] > 0, has_hi = q[a] < g_.n(a);
       const double Vf = face_volume(a, f);
@@ -620,7 +906,7 @@ class GasSolver {
         aP += Dc;
         const std::size_t gf = static_cast<std::size_t>(g_face);
         const int col = unknown_[a][gf];
-        if (col >= 0) { trip_.emplace_back(row, col, -anb); sum_nb += anb; }
+        if (col >= 0) { trip_.emplace_back(row, local(a, col), -anb); sum_nb += anb; }
         else b += anb * u_[a][gf];  // closed (0) or inlet value
       };
       // along a: the control volume's faces sit at the centres of the cells on either side
@@ -679,28 +965,36 @@ class GasSolver {
       // SIMPLEC: the neighbours' corrections move with this face's
       const double den = std::max(aPr - sum_nb, 0.05 * aPr);
       dcoef_[a][f] = coef_p / den;
-    }
-    SpMat A(n, n);
+    });
+    SpMat A(n, cols_of(a));
     A.setFromTriplets(trip_.begin(), trip_.end());
-    const Eigen::VectorXd x = solve_nonsymmetric(A, rhs, guess, 1e-12, 1000);
+    Eigen::VectorXd x;
+    if constexpr (split) x = split_bicgstab(a, A, rhs, guess, 1e-12, 1000);
+    else x = solve_nonsymmetric(A, rhs, guess, 1e-12, 1000);
     double du = 0;
-    for (std::size_t f = 0; f < u_[a].size(); ++f) {
-      const int row = unknown_[a][f];
-      if (row < 0) continue;
+    for_owned(a, [&](std::size_t f) {
+      if (unknown_[a][f] < 0) return;
+      const int row = local(a, unknown_[a][f]);
       du = std::max(du, std::abs(x[row] - u_[a][f]));
       u_[a][f] = x[row];
-    }
-    return du;
+    });
+    if constexpr (split) halo({&u_[a]}, a, 1);  // the next component's divergence reads them
+    return du;  // this rank's (advance() takes the max over ranks)
   }
 
   /// Solve the pressure correction (symmetric positive definite) and correct p, u and rho.
   void pressure_correction(double dt) {
-    const int n = n_cells_open_;
+    if constexpr (split) {
+      std::vector<std::vector<double>*> d;
+      for (int a = 0; a < D; ++a) d.push_back(&dcoef_[a]);
+      halo_faces(d);  // a top row's upper y-faces are the rank above's
+    }
+    const int n = rows_of(D);
     trip_.clear();
     Eigen::VectorXd rhs(n);
-    for (std::size_t c = 0; c < g_.size(); ++c) {
-      const int row = cell_unknown_[c];
-      if (row < 0) continue;
+    for_owned(-1, [&](std::size_t c) {
+      if (cell_unknown_[c] < 0) return;
+      const int row = local(D, cell_unknown_[c]);
       double diag = s_.gas.psi(T_[c]) * eps_[c] * g_.open(c) * g_.volume() / dt;
       const auto q = g_.ijk(c);
       for (int a = 0; a < D; ++a)
@@ -715,16 +1009,18 @@ class GasSolver {
           if (role == Role::interior) {
             auto o = q;
             o[a] += side ? 1 : -1;
-            trip_.emplace_back(row, cell_unknown_[g_.index(o[0], o[1], o[2])], -k);
+            trip_.emplace_back(row, local(D, cell_unknown_[g_.index(o[0], o[1], o[2])]), -k);
           }
         }
       trip_.emplace_back(row, row, diag);
       rhs[row] = -cell_imbalance(c, dt);
-    }
-    SpMat A(n, n);
+    });
+    SpMat A(n, cols_of(D));
     A.setFromTriplets(trip_.begin(), trip_.end());
     Eigen::VectorXd pc;
-    if (n <= direct_limit) {
+    if constexpr (split) {
+      pc = split_cg(A, rhs, 1e-10, 5000);
+    } else if (n <= direct_limit) {
       if (!ldlt_.ready) { ldlt_.solver.analyzePattern(A); ldlt_.ready = true; }
       ldlt_.solver.factorize(A);
       pc = ldlt_.solver.info() == Eigen::Success ? Eigen::VectorXd(ldlt_.solver.solve(rhs))
@@ -742,36 +1038,46 @@ class GasSolver {
       pc = cg.solve(rhs);
     }
     const double ap = s_.solver.relax_pressure;
-    for (std::size_t c = 0; c < g_.size(); ++c) {
-      const int row = cell_unknown_[c];
-      if (row < 0) continue;
-      p_[c] += ap * pc[row];
-    }
+    for_owned(-1, [&](std::size_t c) {
+      if (cell_unknown_[c] < 0) return;
+      p_[c] += ap * pc[local(D, cell_unknown_[c])];
+    });
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < u_[a].size(); ++f) {
+      for_owned(a, [&](std::size_t f) {
         const Role role = role_[a][f];
-        if (role != Role::interior && role != Role::outlet) continue;
+        if (role != Role::interior && role != Role::outlet) return;
         const auto q = g_.face_ijk(a, f);
         double lo = 0, hi = 0;
-        if (q[a] > 0) { auto l = q; --l[a]; lo = pc[cell_unknown_[g_.index(l[0], l[1], l[2])]]; }
-        if (q[a] < g_.n(a)) hi = pc[cell_unknown_[g_.index(q[0], q[1], q[2])]];
+        if (q[a] > 0) { auto l = q; --l[a]; lo = pc[local(D, cell_unknown_[g_.index(l[0], l[1], l[2])])]; }
+        if (q[a] < g_.n(a)) hi = pc[local(D, cell_unknown_[g_.index(q[0], q[1], q[2])])];
         u_[a][f] += dcoef_[a][f] * (lo - hi);
-      }
-    for (std::size_t c = 0; c < g_.size(); ++c) rho_[c] = s_.gas.rho(p_[c], T_[c]);
+      });
+    for_owned(-1, [&](std::size_t c) { rho_[c] = s_.gas.rho(p_[c], T_[c]); });
     update_inlets(time_);
+    if constexpr (split) {
+      std::vector<HaloField> h{{&p_, -1, 2}, {&rho_, -1, 2}};  // one message: p, rho and u
+      for (int a = 0; a < D; ++a) h.push_back({&u_[a], a, 1});
+      halo(h);
+    }
   }
 
   void balance(double dt, GasSolveReport& r) const {
     r.inlet_mass_flow = r.outlet_mass_flow = r.storage_rate = 0;
     for (int a = 0; a < D; ++a)
-      for (std::size_t f = 0; f < u_[a].size(); ++f) {
+      for_owned(a, [&](std::size_t f) {
         const auto q = g_.face_ijk(a, f);
         const double sign = q[a] == 0 ? 1.0 : -1.0;  // into the mesh
         if (role_[a][f] == Role::inlet) r.inlet_mass_flow += sign * flux_[a][f];
         if (role_[a][f] == Role::outlet) r.outlet_mass_flow -= sign * flux_[a][f];
-      }
-    for (std::size_t c = 0; c < g_.size(); ++c)
+      });
+    for_owned(-1, [&](std::size_t c) {
       if (!g_.masked(c)) r.storage_rate += (rho_[c] * eps_[c] - rho_eps_old_[c]) * g_.open(c) * g_.volume() / dt;
+    });
+    if constexpr (split) {
+      std::vector<double> v{r.inlet_mass_flow, r.outlet_mass_flow, r.storage_rate};
+      part_.sum_in_place(v);
+      r.inlet_mass_flow = v[0]; r.outlet_mass_flow = v[1]; r.storage_rate = v[2];
+    }
   }
 
   /// The gas energy equation, implicit Euler, upwind, on the converged flow:
@@ -871,6 +1177,9 @@ class GasSolver {
 
   grid_type g_;
   GasSettings s_;
+  [[no_unique_address]] Part part_;
+  int j0_ = 0, j1_ = 0;                 // this rank's cell rows along y (all without a split)
+  std::array<Layout, D + 1> lay_;       // the split systems' numbering (empty without a split)
   std::vector<double> p_, rho_, T_, eps_, eps_old_, rho_eps_old_, beta_, hx_g_, hx_gt_;
   std::array<std::vector<double>, D> beta_v_, u_, u_old_, flux_, dcoef_;
   std::array<std::vector<Role>, D> role_;
