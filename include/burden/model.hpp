@@ -32,6 +32,8 @@ template <class M> struct grid_of { using type = void; };
 template <class M> requires requires { typename M::grid; } struct grid_of<M> { using type = typename M::grid; };
 template <class M> struct porosity_of { using type = void; };
 template <class M> requires requires { typename M::porosity; } struct porosity_of<M> { using type = typename M::porosity; };
+template <class M> struct gas_part_of { using type = void; };
+template <class M> requires requires { typename M::gas_part; } struct gas_part_of<M> { using type = typename M::gas_part; };
 template <class M> struct extra_of { using type = type_list<>; };
 template <class M> requires requires { typename M::extra_fields; } struct extra_of<M> { using type = typename M::extra_fields; };
 }  // namespace detail
@@ -48,6 +50,10 @@ struct ModelTraits {
   /// The gas mesh and the porosity map: only a scene with gas names them.
   using grid = typename detail::grid_of<M>::type;
   using porosity = typename detail::porosity_of<M>::type;
+  /// How the gas mesh is shared among ranks (fluid/split.hpp): void (the default) is the whole
+  /// mesh on each rank; fluid::RowSplit<Comm> splits it in bands of rows (its coupling then
+  /// takes the split as its last constructor argument).
+  using gas_part = typename detail::gas_part_of<M>::type;
   static_assert(!has_gas || !std::is_void_v<grid>,
                 "a model with a drag law needs a gas mesh: using grid = fluid::Cartesian<2> (or <3>)");
   static_assert(has_gas || std::is_void_v<grid>, "a model with a gas mesh needs a drag law (using drag = ...)");

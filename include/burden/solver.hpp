@@ -98,7 +98,8 @@ struct coupling_of { using type = NoCoupling; };
 template <class T>
 struct coupling_of<T, true> {
   using porosity = std::conditional_t<std::is_void_v<typename T::porosity>, fluid::DividedVolume, typename T::porosity>;
-  using type = fluid::Coupling<typename T::drag, porosity, T::grid::dim, heat::convection_t<typename T::heat>>;
+  using part = std::conditional_t<std::is_void_v<typename T::gas_part>, fluid::WholeGrid, typename T::gas_part>;
+  using type = fluid::Coupling<typename T::drag, porosity, T::grid::dim, heat::convection_t<typename T::heat>, part>;
 };
 /// A policy's name for a checkpoint's composition string ("?" for a policy without one).
 template <class T>

@@ -8,6 +8,10 @@
 //   box:   a 3-D mesh (6 x 12 x 4 cells) with a floor inlet patch and a side inlet, a bed in its
 //          lower half, 10 steps;
 //   cuts:  the slot on uneven bands (np2: 30 / 14 rows);
+//   coupled: a DomainSolver whose model splits the gas (gas_part) on the parallel tests' gas bed
+//          against the serial Solver (positions, gas fields, momentum balance, replicas);
+//   failures: an unconverged split solve throws on every rank (fields restored); the energy
+//          equation on a split mesh is refused;
 //   bad:   cuts that leave a rank one row are refused on every rank.
 // Checked per step: pressure (relative to the bed's pressure drop), face velocities (relative to
 // their largest), mass balance in = out + storage; at the end the SIMPLEC iterations, the Krylov
@@ -15,10 +19,16 @@
 #include <burden/burden.hpp>
 #include <burden/drag/ergun_wen_yu.hpp>
 #include <burden/fluid/split.hpp>
+#include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 #include <burden/scenes/slot.hpp>
 
+#include "gas_scene.hpp"
+
 #include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -120,6 +130,152 @@ Diff compare(const char* name, const fluid::Cartesian<D>& mesh, const fluid::Gas
   return worst;
 }
 
+/// The costs on a bigger 3-D mesh (nx x ny x nz cells over 0.1 m cells, a floor inlet, a bed in
+/// the lower half): the serial solve on rank 0 alone (the others wait), then the split one on
+/// every rank; wall times, iterations, bytes, and the largest differences (docs/scaling.md).
+void bench(int nx, int ny, int nz, int steps, const MpiComm& world) {
+  fluid::GasSettings gs;
+  fluid::Inlet floor;
+  floor.axis = 1;
+  floor.lo = {0.25 * nx * 0.1, 0, 0.25 * nz * 0.1};
+  floor.hi = {0.75 * nx * 0.1, 0, 0.75 * nz * 0.1};
+  floor.velocity = 2.0;
+  floor.temperature = gs.gas.temperature;
+  gs.inlets = {floor};
+  const fluid::Cartesian<3> mesh({nx, ny, nz}, Vec3{0, 0, 0}, Vec3{0.1 * nx, 0.1 * ny, 0.1 * nz});
+  const double dt = 4e-3, top = 0.05 * ny;
+  std::vector<double> p_serial;
+  std::array<std::vector<double>, 3> u_serial;
+  double t_serial = 0;
+  long it_serial = 0;
+  if (world.rank() == 0) {
+    fluid::GasSolver<3> serial(mesh, gs);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 1; k <= steps; ++k) {
+      set_bed(serial, k, top);
+      it_serial += serial.advance(dt, k * dt).iterations;
+    }
+    t_serial = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p_serial = serial.pressure();
+    for (int a = 0; a < 3; ++a) u_serial[a] = serial.face_velocity(a);
+  }
+  world.barrier();
+  fluid::GasSolver<3, fluid::RowSplit<MpiComm>> split(mesh, gs, fluid::RowSplit<MpiComm>(world));
+  const double c0 = world.comm_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  long it_split = 0;
+  for (int k = 1; k <= steps; ++k) {
+    set_bed(split, k, top);
+    it_split += split.advance(dt, k * dt).iterations;
+  }
+  const double t_split = world.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const double comm = world.max(world.comm_seconds() - c0);
+  const auto p = split.gathered(split.pressure());
+  std::array<std::vector<double>, 3> u;
+  for (int a = 0; a < 3; ++a) u[a] = split.gathered(split.face_velocity(a), a);
+  const auto& st = split.part().stats();
+  const double bytes = world.sum(static_cast<double>(st.halo_bytes));
+  if (world.rank() == 0) {
+    double dp = 0, du = 0, umax = 0;
+    const auto [lo, hi] = std::minmax_element(p_serial.begin(), p_serial.end());
+    for (std::size_t c = 0; c < p.size(); ++c) dp = std::max(dp, std::abs(p[c] - p_serial[c]));
+    for (int a = 0; a < 3; ++a)
+      for (std::size_t f = 0; f < u[a].size(); ++f) {
+        du = std::max(du, std::abs(u[a][f] - u_serial[a][f]));
+        umax = std::max(umax, std::abs(u_serial[a][f]));
+      }
+    std::printf("bench %d x %d x %d cells, %d steps on %d rank(s): serial %.2f s (%ld SIMPLEC iterations), split %.2f s "
+                "(%ld; communication %.0f %%); per split solve %.1f BiCGSTAB, %.1f CG iterations; %.0f halo bytes per "
+                "step (all ranks); |dp| / dp %.1e, |du| / u_max %.1e\n",
+                nx, ny, nz, steps, world.size(), t_serial, it_serial, t_split, it_split, 100 * comm / t_split,
+                static_cast<double>(st.momentum_iterations) / std::max(1.0, static_cast<double>(st.momentum_solves)),
+                static_cast<double>(st.pressure_iterations) / std::max(1.0, static_cast<double>(st.pressure_solves)),
+                bytes / steps, dp / (*hi - *lo), du / umax);
+  }
+}
+
+/// The coupled run: a DomainSolver whose model splits the gas mesh (gas_part), on the parallel
+/// tests' gas bed (tests/parallel/gas_scene.hpp: 384 spheres settling into a slot, gas blown
+/// through the floor), against the serial Solver on rank 0: positions, velocities, the gas
+/// fields; the interphase momentum balance (the particles' fluid forces against the cells'
+/// reaction, each summed over the ranks) and the replicas' agreement after every coupling step.
+struct SplitGasDem : test::GasDem {
+  using gas_part = fluid::RowSplit<MpiComm>;
+};
+
+void coupled(int layers, int steps, const MpiComm& world, double tol_x) {
+  const int rank = world.rank();
+  test::GasBed c(layers);
+  const int ny = static_cast<int>(c.s.box.hi.y / 0.01 + 0.5);
+  Solver<SplitGasDem>::coupling_type cp(fluid::Cartesian<2>({8, ny}, c.s.box.lo, c.s.box.hi), c.gs, c.cs, {}, {},
+                                        fluid::RowSplit<MpiComm>(world));
+  DomainSolver<SplitGasDem, MpiComm> dom(world, c.mt, c.walls, c.s, cp, c.specs);
+  const int interval = c.cs.interval;
+  int disagree = 0;
+  double worst_balance = 0;
+  for (int k = 0; k < steps / interval; ++k) {
+    dom.run(static_cast<std::uint64_t>(interval));
+    disagree += !dom.gas_replicas_agree();
+    const auto& p = dom.local().particles();
+    const auto& ff = p.template get<field::FluidForce>();
+    Vec3 f{}, react{};
+    for (std::size_t i = 0; i < dom.owned(); ++i) f += ff[i];
+    for (const Vec3& q : dom.local().coupling().reaction()) react += q;
+    std::vector<double> s{f.x, f.y, f.z, react.x, react.y, react.z};
+    world.sum_in_place(s);
+    const Vec3 F{s[0], s[1], s[2]}, R{s[3], s[4], s[5]};
+    const auto& rep = dom.local().coupling().last_report();
+    worst_balance = std::max({worst_balance, norm(F + R) / norm(F), norm(rep.particle_force - F) / norm(F),
+                              norm(rep.gas_reaction - R) / norm(F),
+                              norm(rep.drag_on_particles - rep.drag_of_cells) / norm(rep.drag_on_particles)});
+  }
+  const auto g = dom.gather();
+  const auto& gas = dom.local().gas();
+  const auto& st = gas.part().stats();
+  const double halo = world.sum(static_cast<double>(st.halo_bytes));
+  const double whole = static_cast<double>(st.whole_bytes);
+  const auto ex = dom.local().coupling().exchanges();
+  if (rank != 0) return;
+  Solver<test::GasDem> ref(c.mt, c.walls, c.s, c.coupling<test::GasDem>());
+  for (const auto& sp : c.specs) ref.add_particle(sp);
+  ref.run(static_cast<std::uint64_t>(steps / interval * interval));
+  const auto& p = ref.particles();
+  bool all = g.size() == p.size();
+  double dx = 0, dv = 0;
+  for (std::size_t i = 0; all && i < p.size(); ++i) {
+    const std::size_t k = p.id[i];
+    all = k < g.size() && g[k].id == k;
+    if (!all) break;
+    dx = std::max(dx, norm(c.s.box.separation(g[k].x, p.x[i])));
+    dv = std::max(dv, norm(g[k].v - p.v[i]));
+  }
+  const auto& ga = ref.gas();
+  double pmin = 1e300, pmax = -1e300, dp = 0, du = 0, umax = 0;
+  for (std::size_t k = 0; k < ga.pressure().size(); ++k) {
+    pmin = std::min(pmin, ga.pressure()[k]);
+    pmax = std::max(pmax, ga.pressure()[k]);
+    dp = std::max(dp, std::abs(ga.pressure()[k] - gas.pressure()[k]));
+  }
+  for (int a = 0; a < 2; ++a)
+    for (std::size_t k = 0; k < ga.face_velocity(a).size(); ++k) {
+      umax = std::max(umax, std::abs(ga.face_velocity(a)[k]));
+      du = std::max(du, std::abs(ga.face_velocity(a)[k] - gas.face_velocity(a)[k]));
+    }
+  std::printf("coupled on %d rank(s), %zu particles, %d steps (%llu gas steps): max |dx| %.2e m, |dv| %.2e m/s; "
+              "|dp| / dp %.2e, |du| / u_max %.2e; momentum balance %.1e; replicas disagreed %d times; per gas step "
+              "%.0f halo bytes (all ranks), %.0f bytes made whole (per rank); per split solve %.1f BiCGSTAB, %.1f CG "
+              "iterations\n",
+              world.size(), p.size(), steps, static_cast<unsigned long long>(ex), dx, dv, dp / (pmax - pmin), du / umax,
+              worst_balance, disagree, halo / static_cast<double>(ex), whole / static_cast<double>(ex),
+              static_cast<double>(st.momentum_iterations) / std::max(1.0, static_cast<double>(st.momentum_solves)),
+              static_cast<double>(st.pressure_iterations) / std::max(1.0, static_cast<double>(st.pressure_solves)));
+  check(all, "coupled: every id gathered once", rank);
+  check(dx < tol_x, "coupled: positions against the serial run", rank);
+  check(dp < 1e-8 * (pmax - pmin) && du < 1e-8 * umax, "coupled: gas fields against the serial run", rank);
+  check(worst_balance < 1e-12, "coupled: interphase momentum balance over the ranks", rank);
+  check(disagree == 0, "coupled: every rank holds the same whole gas fields", rank);
+}
+
 fluid::GasSettings slot_settings(const scenes::SlotGeometry& g) {
   const scenes::SlotInlets in;
   fluid::GasSettings gs;
@@ -136,6 +292,12 @@ int main(int argc, char** argv) {
   const int rank = world.rank(), np = world.size();
   using Split = fluid::RowSplit<MpiComm>;
   try {
+    if (argc >= 2 && std::string(argv[1]) == "--bench") {  // docs/scaling.md's costs
+      const int nx = argc > 2 ? std::atoi(argv[2]) : 20, ny = argc > 3 ? std::atoi(argv[3]) : 40;
+      const int nz = argc > 4 ? std::atoi(argv[4]) : 20, steps = argc > 5 ? std::atoi(argv[5]) : 3;
+      bench(nx, ny, nz, steps, world);
+      return 0;
+    }
     scenes::SlotGeometry g;
     g.taper = 0.45;  // inclined walls: cut and masked cells on every band
     const auto gs = slot_settings(g);
@@ -164,6 +326,37 @@ int main(int argc, char** argv) {
 
     if (np == 2) compare("cuts", g.gas_mesh(), gs, Split(world, {0, 30, 44}), 10, 50 * 7.5e-5, g.height, world, 1e-10, 1e-10);
 
+    coupled(12, 1500, world, 1e-9);
+
+    // a solve that cannot converge in its iterations throws on every rank (the residuals are
+    // reduced, so every rank sees the same), its fields restored
+    {
+      auto few = gs;
+      few.solver.max_iterations = 2;
+      fluid::GasSolver<2, Split> s(g.gas_mesh(), few, Split(world));
+      set_bed(s, 1, g.height);
+      const auto p0 = s.gathered(s.pressure());
+      bool threw = false;
+      try {
+        s.advance(50 * 7.5e-5, 50 * 7.5e-5);
+      } catch (const ConvergenceError&) {
+        threw = true;
+      }
+      check(world.sum(static_cast<std::int64_t>(threw)) == np, "an unconverged split solve throws on every rank", rank);
+      check(s.gathered(s.pressure()) == p0, "an unconverged split solve restores the pressure", rank);
+    }
+    // the gas energy equation is not split yet: refused, naming the parameter
+    {
+      auto hot = gs;
+      hot.energy = true;
+      bool refused = false;
+      try {
+        fluid::GasSolver<2, Split> s(g.gas_mesh(), hot, Split(world));
+      } catch (const ParameterError& e) {
+        refused = std::string(e.parameter()) == "gas.energy";
+      }
+      check(refused, "a split solve with the energy equation refused", rank);
+    }
     // a band of one row is refused on every rank, naming the parameter
     if (np >= 2) {
       std::vector<int> cuts(np + 1);

@@ -98,18 +98,23 @@ struct SplitRanks {
   explicit operator bool() const noexcept { return static_cast<bool>(sum); }
 };
 
-template <drag::DragLaw Drag, PorosityMap Map, int D, class Convection = void>
+/// `Part`: the gas mesh whole on each rank (WholeGrid) or split in bands of rows (RowSplit, see
+/// GasSolver): with a split, the gas solve is split and, after each gas step, its pressure,
+/// density and velocities are made whole again on every rank (GasSolver::make_whole), so that
+/// the mapping to and from the particles reads every cell as before.
+template <drag::DragLaw Drag, PorosityMap Map, int D, class Convection = void, class Part = WholeGrid>
 class Coupling {
  public:
   using grid_type = Cartesian<D>;
-  using gas_type = GasSolver<D>;
+  using gas_type = GasSolver<D, Part>;
   using drag_type = Drag;
   using map_type = Map;
   static constexpr bool has_heat = !std::is_void_v<Convection>;
 
   Coupling() = default;
-  Coupling(grid_type grid, GasSettings gas, CouplingSettings settings = {}, Drag drag = {}, Map map = {})
-      : gas_(std::move(grid), with_energy(std::move(gas))), s_(settings), drag_(drag), map_(map) {
+  Coupling(grid_type grid, GasSettings gas, CouplingSettings settings = {}, Drag drag = {}, Map map = {},
+           Part part = {})
+      : gas_(std::move(grid), with_energy(std::move(gas)), std::move(part)), s_(settings), drag_(drag), map_(map) {
     s_.validate();
   }
 
@@ -259,6 +264,7 @@ class Coupling {
     // 3. the gas step
     const auto tg = std::chrono::steady_clock::now();
     r.gas = gas_.advance(dt_gas, time);
+    if constexpr (gas_type::split) gas_.make_whole();  // the particles of every rank read any cell
     r.gas_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tg).count();
     // 4. forces back to the particles, and their reaction on the cells
     grad_p_.resize(nc);

@@ -17,6 +17,9 @@
 // Boundaries: velocity inlets (patches of the mesh boundary, superficial velocity into the mesh),
 // one pressure outlet (every open boundary face on one side), no-slip walls elsewhere (the mesh
 // boundary, and cut faces closed by the wall profile).
+// Across ranks: GasSolver<D, fluid::RowSplit<Comm>> splits the mesh in bands of cell rows along y
+// (fluid/split.hpp; halos, BiCGSTAB and CG across the ranks); the default fluid::WholeGrid is the
+// serial solver.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -357,6 +360,35 @@ class GasSolver {
   }
 
   // ---- the split (fluid/split.hpp) ----
+  /// Pressure, density and face velocities whole on every rank (collective; one reduction of
+  /// the mesh's size): for a coupling whose particles are split otherwise than the rows. The
+  /// next step solves from the same values (a rank's own rows do not change).
+  void make_whole() {
+    if constexpr (split) {
+      std::vector<double> pack;
+      std::size_t at = 0;
+      auto fields = [&](auto&& visit) {
+        visit(p_, -1);
+        visit(rho_, -1);
+        for (int a = 0; a < D; ++a) visit(u_[a], a);
+      };
+      fields([&](std::vector<double>& v, int) { at += v.size(); });
+      pack.assign(at, 0.0);
+      at = 0;
+      fields([&](std::vector<double>& v, int axis) {
+        for_owned(axis, [&](std::size_t e) { pack[at + e] = v[e]; });
+        at += v.size();
+      });
+      part_.sum_in_place(pack);
+      part_.stats().whole_bytes += pack.size() * sizeof(double);
+      at = 0;
+      fields([&](std::vector<double>& v, int) {
+        std::copy(pack.begin() + static_cast<std::ptrdiff_t>(at), pack.begin() + static_cast<std::ptrdiff_t>(at + v.size()), v.begin());
+        at += v.size();
+      });
+    }
+  }
+
   const Part& part() const noexcept { return part_; }
   /// This rank's cell rows along y, [begin, end) (the whole mesh without a split).
   int row_begin() const noexcept { return j0_; }

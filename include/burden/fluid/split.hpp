@@ -15,6 +15,7 @@
 #pragma once
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ struct SplitStats {
   std::uint64_t halo_bytes = 0;       ///< bytes this rank sent to its neighbours
   std::uint64_t halo_exchanges = 0;   ///< neighbour exchanges (each: up to two sends and two receives)
   std::uint64_t reductions = 0;       ///< sums and maxima over all ranks
+  std::uint64_t whole_bytes = 0;      ///< bytes of the mesh-sized reductions (GasSolver::make_whole)
   std::uint64_t momentum_iterations = 0;  ///< BiCGSTAB iterations, summed over the momentum solves
   std::uint64_t pressure_iterations = 0;  ///< CG iterations, summed over the pressure solves
   std::uint64_t momentum_solves = 0, pressure_solves = 0;
@@ -46,14 +48,14 @@ struct SplitStats {
 /// Cell rows along y in bands over the ranks of `comm` (a parallel::Comm: SerialComm, MpiComm).
 /// `cuts`: size()+1 ascending rows from 0 to the mesh's rows, or empty for bands of equal rows
 /// (the first ranks one more where they do not divide). Each band needs 2 rows at least (the
-/// halo is 2 cells deep). The comm must outlive the solver.
+/// halo is 2 cells deep). The split keeps a copy of the comm.
 template <parallel::Comm C>
 class RowSplit {
  public:
   static constexpr bool split = true;
 
   RowSplit() = default;
-  explicit RowSplit(const C& comm, std::vector<int> cuts = {}) : comm_(&comm), cuts_(std::move(cuts)) {}
+  explicit RowSplit(C comm, std::vector<int> cuts = {}) : comm_(std::move(comm)), cuts_(std::move(cuts)) {}
 
   /// Fix the bands for a mesh of `rows` cell rows (the solver calls it); throws ParameterError.
   void bind(int rows) {
@@ -112,7 +114,7 @@ class RowSplit {
   SplitStats& stats() const noexcept { return stats_; }
 
  private:
-  const C* comm_ = nullptr;
+  std::optional<C> comm_;  // a copy (MpiComm: the communicator's handle; it times its own calls)
   std::vector<int> cuts_;
   mutable SplitStats stats_;
 };

@@ -38,6 +38,11 @@
 // gas_replicas_agree() checks it); forces go back to owned particles only, a ghost's travels with
 // its refresh; the coupling report is the whole domain's (fluid/coupling.hpp, SplitRanks).
 // Gas and heat together: the coupling's heat exchange is summed like its drag deposits.
+// A split gas mesh (a model naming gas_part = fluid::RowSplit<Comm>, its coupling built with the
+// split): the gas solve runs in bands of rows across the ranks (fluid/split.hpp), the deposits
+// are summed as above, and after each gas step pressure, density and velocities are made whole
+// on every rank (one reduction of the mesh's size), so the particles read any cell; the replicas
+// then agree bit for bit as before. The split must span this DomainSolver's ranks.
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
 // Checkpoints: save() writes the serial checkpoint of the whole domain (gathered on rank 0 in id
 // order, histories keyed by id pair), which load() restarts on any rank count, as does a serial
@@ -51,8 +56,9 @@
 // asks each rank about its owned particles; an add gives the serial run's ids (every rank adds
 // every spec, keeps its own); both rebuild the ghosts, and the next step's agreed rebuild drops
 // the removed pairs' histories; a spec refused on any rank is refused on all, nothing added.
-// Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
-// pressure solve), the slot study's screws and charger on ranks, OpenMP determinism across rank
+// Not yet here (docs/scaling.md): the gas mesh's memory split (a split rank still holds the
+// whole mesh's arrays), deposits sent to the owning rank's rows only, the gas energy equation on
+// a split mesh, the slot study's screws and charger on ranks, OpenMP determinism across rank
 // counts.
 #pragma once
 #include <algorithm>
@@ -64,6 +70,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../io/checkpoint.hpp"
@@ -525,6 +532,10 @@ class DomainSolver {
   /// ghost's travels with its refresh). The coverage check first, agreed: a rank throwing alone
   /// would leave the others waiting in the first exchange's reduction.
   void set_up_gas() requires(solver_type::has_gas) {
+    if constexpr (std::remove_cvref_t<decltype(solver_.gas())>::split)
+      if (solver_.gas().part().size() != comm_.size())
+        throw ParameterError("gas split", "parameter 'gas split' spans " + std::to_string(solver_.gas().part().size()) +
+                                              " ranks; allowed: this domain's " + std::to_string(comm_.size()));
     solver_.set_reduce_cells(fluid::SplitRanks{[this](std::vector<double>& v) { comm_.sum_in_place(v); },
                                                [this](double v) { return comm_.max(v); }});
     std::exception_ptr mine;
