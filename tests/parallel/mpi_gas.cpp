@@ -7,7 +7,7 @@
 //          drag), 40 gas steps: the pressure builds up against the bed (a damped swing);
 //   box:   a 3-D mesh (6 x 12 x 4 cells) with a floor inlet patch and a side inlet, a bed in its
 //          lower half, 10 steps;
-//   cuts:  the slot on uneven bands (np2: 30 / 14 rows);
+//   cuts:  the slot on uneven bands (np2: 30 / 14 rows; np3: 40 / 2 / 2);
 //   coupled: a DomainSolver whose model splits the gas (gas_part) on the parallel tests' gas bed
 //          against the serial Solver (positions, gas fields, momentum balance, replicas);
 //   failures: an unconverged split solve throws on every rank (fields restored); the energy
@@ -325,6 +325,8 @@ int main(int argc, char** argv) {
     compare("box", box, bs, Split(world), 10, 4e-3, 0.6, world, 1e-10, 1e-10);
 
     if (np == 2) compare("cuts", g.gas_mesh(), gs, Split(world, {0, 30, 44}), 10, 50 * 7.5e-5, g.height, world, 1e-10, 1e-10);
+    // the thinnest bands: the middle and the last rank 2 rows (a halo as deep as the band)
+    if (np == 3) compare("cuts", g.gas_mesh(), gs, Split(world, {0, 40, 42, 44}), 10, 50 * 7.5e-5, g.height, world, 1e-10, 1e-10);
 
     coupled(12, 1500, world, 1e-9);
 
