@@ -229,6 +229,14 @@ void coupled(int layers, int steps, const MpiComm& world, double tol_x) {
                               norm(rep.gas_reaction - R) / norm(F),
                               norm(rep.drag_on_particles - rep.drag_of_cells) / norm(rep.drag_on_particles)});
   }
+  // checkpoints of a split gas are refused on every rank (not written yet)
+  bool refused = false;
+  try {
+    dom.save("mpi_gas_split.ckpt");
+  } catch (const ParameterError& e) {
+    refused = e.parameter() == "checkpoint";
+  }
+  check(world.sum(static_cast<std::int64_t>(refused)) == world.size(), "coupled: a checkpoint refused on every rank", rank);
   const auto g = dom.gather();
   const auto& gas = dom.local().gas();
   const auto& st = gas.part().stats();

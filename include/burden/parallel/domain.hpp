@@ -382,6 +382,7 @@ class DomainSolver {
   /// returns the file's size in bytes, or throws if the write failed on any rank.
   std::size_t save(const std::string& path, const std::function<void(io::CheckpointWriter&)>& extra = {},
                    const io::WriteHook& hook = {}) const {
+    refuse_split_gas_checkpoint();
     std::exception_ptr e;
     std::size_t bytes = 0;
     if (comm_.size() == 1) {  // the plain Solver's checkpoint, byte for byte
@@ -490,6 +491,7 @@ class DomainSolver {
   /// `extra` reads the program's own sections. Collective: a failure on any rank throws on every
   /// rank; this solver changes only once the whole file has been read.
   void load(const std::string& path, const std::function<void(const io::CheckpointReader&)>& extra = {}) {
+    refuse_split_gas_checkpoint();
     Buffer bytes;
     std::exception_ptr e;
     if (comm_.rank() == 0) {
@@ -525,6 +527,16 @@ class DomainSolver {
 
  private:
   // ---- the gas across ranks: the mesh replicated, the particles split ----
+
+  /// Checkpoints with a split gas mesh are not written or read yet (a whole-domain Solver built
+  /// on one rank must not step a split gas alone); the model's type decides, so every rank throws.
+  void refuse_split_gas_checkpoint() const {
+    if constexpr (solver_type::has_gas) {
+      if constexpr (std::remove_cvref_t<decltype(solver_.gas())>::split)
+        throw ParameterError("checkpoint", "parameter 'checkpoint' is not supported with a split gas mesh yet "
+                                           "(Model::gas_part); allowed: a model with the whole mesh on each rank");
+    }
+  }
 
   /// Each rank maps its owned particles only; their deposits are summed over ranks before the
   /// gas step (packed: one reduction for the solid volume, one for beta, beta v_s and the heat
