@@ -38,6 +38,11 @@
 // gas_replicas_agree() checks it); forces go back to owned particles only, a ghost's travels with
 // its refresh; the coupling report is the whole domain's (fluid/coupling.hpp, SplitRanks).
 // Gas and heat together: the coupling's heat exchange is summed like its drag deposits.
+// A split gas mesh (a model naming gas_part = fluid::RowSplit<Comm>, its coupling built with the
+// split): the gas solve runs in bands of rows across the ranks (fluid/split.hpp), the deposits
+// are summed as above, and after each gas step pressure, density and velocities are made whole
+// on every rank (one reduction of the mesh's size), so the particles read any cell; the replicas
+// then agree bit for bit as before. The split must span this DomainSolver's ranks.
 // With one rank (SerialComm or an MPI run of 1) it is the plain Solver: no hook, no ghosts.
 // Checkpoints: save() writes the serial checkpoint of the whole domain (gathered on rank 0 in id
 // order, histories keyed by id pair), which load() restarts on any rank count, as does a serial
@@ -59,8 +64,11 @@
 // agreed on the exchange's rebuild reduction (no extra message on an ordinary step), at the end
 // of a step with a heat or gas stage or a keep, and at the end of each step()/run() call.
 // Output across ranks: parallel/output.hpp (a .vtp piece per rank, a .pvtp on rank 0).
-// Not yet here (docs/scaling.md): a gas grid split (a fine 3-D mesh needs halos and a parallel
-// pressure solve), the slot study's screws and charger on ranks, OpenMP determinism across rank
+// The slot study on ranks: scenes/slot_study_ranks.hpp. The gas mesh split (a model's gas_part,
+// fluid/split.hpp): the solve across ranks, the arrays still whole on every rank.
+// Not yet here (docs/scaling.md): the gas mesh's memory split (a split rank still holds the
+// whole mesh's arrays), deposits sent to the owning rank's rows only, the gas energy equation on
+// a split mesh, OpenMP determinism across rank
 // counts.
 #pragma once
 #include <algorithm>
@@ -72,6 +80,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../io/checkpoint.hpp"
@@ -401,6 +410,7 @@ class DomainSolver {
   /// returns the file's size in bytes, or throws if the write failed on any rank.
   std::size_t save(const std::string& path, const std::function<void(io::CheckpointWriter&)>& extra = {},
                    const io::WriteHook& hook = {}) const {
+    refuse_split_gas_checkpoint();
     std::exception_ptr e;
     std::size_t bytes = 0;
     if (comm_.size() == 1) {  // the plain Solver's checkpoint, byte for byte
@@ -509,6 +519,7 @@ class DomainSolver {
   /// `extra` reads the program's own sections. Collective: a failure on any rank throws on every
   /// rank; this solver changes only once the whole file has been read.
   void load(const std::string& path, const std::function<void(const io::CheckpointReader&)>& extra = {}) {
+    refuse_split_gas_checkpoint();
     Buffer bytes;
     std::exception_ptr e;
     if (comm_.rank() == 0) {
@@ -564,12 +575,26 @@ class DomainSolver {
 
   // ---- the gas across ranks: the mesh replicated, the particles split ----
 
+  /// Checkpoints with a split gas mesh are not written or read yet (a whole-domain Solver built
+  /// on one rank must not step a split gas alone); the model's type decides, so every rank throws.
+  void refuse_split_gas_checkpoint() const {
+    if constexpr (solver_type::has_gas) {
+      if constexpr (std::remove_cvref_t<decltype(solver_.gas())>::split)
+        throw ParameterError("checkpoint", "parameter 'checkpoint' is not supported with a split gas mesh yet "
+                                           "(Model::gas_part); allowed: a model with the whole mesh on each rank");
+    }
+  }
+
   /// Each rank maps its owned particles only; their deposits are summed over ranks before the
   /// gas step (packed: one reduction for the solid volume, one for beta, beta v_s and the heat
   /// exchange), so every rank solves the same gas; forces go back to owned particles only (a
   /// ghost's travels with its refresh). The coverage check first, agreed: a rank throwing alone
   /// would leave the others waiting in the first exchange's reduction.
   void set_up_gas() requires(solver_type::has_gas) {
+    if constexpr (std::remove_cvref_t<decltype(solver_.gas())>::split)
+      if (solver_.gas().part().size() != comm_.size())
+        throw ParameterError("gas split", "parameter 'gas split' spans " + std::to_string(solver_.gas().part().size()) +
+                                              " ranks; allowed: this domain's " + std::to_string(comm_.size()));
     solver_.set_reduce_cells(fluid::SplitRanks{[this](std::vector<double>& v) { comm_.sum_in_place(v); },
                                                [this](double v) { return comm_.max(v); }});
     std::exception_ptr mine;
