@@ -11,6 +11,7 @@
 //      (particles, contacts, mass, momentum, kinetic energy), the discharged mass and count, the
 //      thermal energy sum m c T and the mean bed temperature against the serial run's; at the end
 //      every particle's position, velocity and temperature by id, and the ids the charger gave;
+//      the solid fields (analysis::SlabField) from the ranks' gathered store against the serial;
 //   3. the ranks' checkpoint restarted by a serial SlotStudy (ranks -> serial), both run on 500
 //      steps: the same discharge and the same particles;
 //   4. the pour itself on the ranks (DomainSlotStudy::pour: the serial study's spheres and ids)
@@ -18,6 +19,7 @@
 // One rank: bit for bit everywhere. Two and three: round-off, which the bed's own chaos grows
 // (mpi_bed.cpp measures some 100-fold per 1000 steps).
 #include <burden/burden.hpp>
+#include <burden/analysis/fields.hpp>
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 #include <burden/scenes/slot_study_ranks.hpp>
@@ -201,10 +203,15 @@ void discharge_case(const MpiComm& world, const std::string& dir, int axis) {
   constexpr int every = 500, blocks = 6;
   std::vector<Sample> got;
   std::vector<std::uint64_t> ids, ids_ref;
+  // analysis across ranks: the time-averaged solid fields from rank 0's gathered store
+  const auto& g = settings().geometry;
+  analysis::SlabField field(6, 6, {0, 0, 0}, {g.width, g.height, g.depth});
   double cut = 0;
   for (int b = 0; b < blocks; ++b) {
     for (int k = 0; k < every; ++k) r.discharge_step([&](std::uint64_t id, const scenes::Removed&) { ids.push_back(id); });
     got.push_back(sample(r));
+    const auto all = r.domain().gather_store();
+    if (rank == 0) field.add(all);
     if (n > 1) cut = r.domain().slabs().cut[1];
   }
   const auto st = states(r);
@@ -220,6 +227,7 @@ void discharge_case(const MpiComm& world, const std::string& dir, int axis) {
 
   Study s(settings(), test::tiny_materials(), band());
   io::load_checkpoint(settled, s);
+  analysis::SlabField field_ref(6, 6, {0, 0, 0}, {g.width, g.height, g.depth});
   std::printf("slot study, cut along %c: %d ranks, %lld spheres settled at t = %.3f s, %d discharge steps at %.1f kg/s\n",
               "xyz"[axis], n, (long long)s.solver().size(), s.solver().time(), blocks * every, s.settings().discharge_rate);
   std::printf("  cuts moved %llu times, last cut at %c = %.3f m, imbalance %.3f\n", (unsigned long long)moves, "xyz"[axis],
@@ -227,7 +235,22 @@ void discharge_case(const MpiComm& world, const std::string& dir, int axis) {
   for (int b = 0; b < blocks; ++b) {
     for (int k = 0; k < every; ++k) s.discharge_step([&](std::uint64_t id, const scenes::Removed&) { ids_ref.push_back(id); });
     compare("step +" + std::to_string((b + 1) * every), got[static_cast<std::size_t>(b)], sample(s), n == 1, rank);
+    field_ref.add(s.solver().particles());
   }
+  double dphi = 0, du = 0, dT = 0, umax = 0;
+  for (std::size_t c = 0; c < field.size(); ++c) {
+    dphi = std::max(dphi, std::abs(field.solid_fraction(c) - field_ref.solid_fraction(c)));
+    if (field_ref.empty(c) || field.empty(c)) continue;
+    du = std::max(du, norm(field.velocity(c) - field_ref.velocity(c)));
+    umax = std::max(umax, norm(field_ref.velocity(c)));
+    dT = std::max(dT, std::abs(field.temperature(c) - field_ref.temperature(c)));
+  }
+  std::printf("  fields from the gathered store (6 x 6, 6 samples): |d phi| %.1e, |du| %.1e m/s (of %.2e), |dT| %.1e K\n",
+              dphi, du, umax, dT);
+  bool same_cells = true;
+  for (std::size_t c = 0; c < field.size(); ++c) same_cells = same_cells && field.empty(c) == field_ref.empty(c);
+  check(same_cells && field.samples() == field_ref.samples(), "fields: the same cells hold mass", rank);
+  check(dphi < 1e-10 && du < 1e-8 && dT < 1e-8, "fields across ranks equal the serial ones", rank);
   const Diff d = diff(st, states(s, box), box);
   std::printf("  particles vs serial: max |dx| %.2e m, |dv| %.2e m/s, |dT| %.2e K; %zu spheres charged\n", d.dx, d.dv,
               d.dt, ids.size());

@@ -399,6 +399,30 @@ class DomainSolver {
     return out;
   }
 
+  /// Every owned particle's whole record (every array of the store: temperature, heat flow and
+  /// policy fields included) on rank 0, sorted by id, positions wrapped into the global box; an
+  /// empty store elsewhere. Analysis across ranks: the serial analysis (analysis/fields.hpp's
+  /// SlabField, zones, residence times, bed temperatures) runs on rank 0's store. Collective;
+  /// O(N) bytes to rank 0, so sample it as the analysis needs (every 0.05 s in the examples),
+  /// not every step.
+  particles_type gather_store() const {
+    const auto& p = solver_.particles();
+    Buffer mine;
+    Writer w(mine);  // pack_particle's record, from a const store
+    for (std::size_t i = 0; i < owned(); ++i) p.for_each_array([&](const auto& a) { w.put(a[i]); });
+    particles_type all;
+    for (const Buffer& b : comm_.gather(mine)) {
+      Reader r(b);
+      while (!r.done()) unpack_particle(all, r);
+    }
+    std::vector<std::uint32_t> order(all.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+    all.permute(order);
+    for (auto& x : all.x) x = global_.box.wrap(x);
+    return all;
+  }
+
   // ---- checkpoints (io/checkpoint.hpp; docs/scaling.md, "Checkpoints across rank counts") ----
 
   /// Write the whole domain to `path` as the ordinary serial checkpoint a Solver<Model> of the
