@@ -26,6 +26,10 @@ burden_example(rs_slot rs_slot.cpp)
 burden_example(discharge_rate discharge_rate.cpp)
 burden_example(burden_distribution burden_distribution.cpp)
 burden_example(thesis_comparison thesis_comparison.cpp)
+if(TARGET burden::mpi)  # the slot study on MPI ranks (mpirun -np N rs_slot_ranks ...)
+  burden_example(rs_slot_ranks rs_slot_ranks.cpp)
+  target_link_libraries(rs_slot_ranks PRIVATE burden::mpi)
+endif()
 
 # CI: each example with --preset tiny into a fresh folder, then check_example_outputs on what it
 # wrote (outputs exist and parse, discharge against the set rate, particle count conserved, the
@@ -67,6 +71,17 @@ if(BURDEN_BUILD_TESTS)
     --csv central_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --csv uniform_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --pvd central_rate_18.07/particles.pvd --pvd uniform_rate_18.07/gas.pvd)
+  if(TARGET rs_slot_ranks)  # on 2 ranks (label mpi too: the asan preset skips it)
+    string(REPLACE ";" "|" _launch "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};2;${MPIEXEC_PREFLAGS}")
+    add_test(NAME "example: rs_slot_ranks tiny on 2 ranks"
+             COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_launch}" -DEXE=$<TARGET_FILE:rs_slot_ranks>
+                     -DCHECK=$<TARGET_FILE:check_example_outputs> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_ranks
+                     "-DARGS=--preset|tiny|--threads|1"
+                     "-DCHECKS=--csv|totals.csv|time_s,particles,mass_kg,discharged_mass_kg,imbalance|--csv|fields.csv|window_end_s,x_m,y_m,solid_fraction,mean_count|--png|flow_zones_*.png|--png|solid_fraction_*.png|--pvd|particles.pvd|--pvd|gas.pvd|--summary|summary.csv"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example_test.cmake)
+    set_tests_properties("example: rs_slot_ranks tiny on 2 ranks" PROPERTIES LABELS "example;slow;mpi" TIMEOUT 300 PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+  endif()
   # the comparison's measures run on what the three tiny examples wrote
   set(_ex ${CMAKE_CURRENT_BINARY_DIR}/example_tests)
   add_test(NAME "example: thesis_comparison on the tiny outputs"

@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: MIT
+// rs_slot_ranks: the chapter-4 slot study (rs_slot's scene, options and presets) on MPI ranks,
+// `mpirun -np N rs_slot_ranks [rs_slot's options]`: scenes::DomainSlotStudy cuts the bed into
+// slabs along the height (the balancer moves the cuts), the screws and the charger act across the
+// ranks, the gas mesh is replicated. Output (parallel/output.hpp): one .vtp piece per rank under a
+// .pvtp per frame in particles.pvd, the gas in gas.pvd, totals.csv (sums over ranks, rank 0
+// writes); the analysis runs on rank 0 on the gathered store (DomainSolver::gather_store): the
+// time-averaged solid velocity, solid fraction and flow zones per window as CSV and PNG, as
+// rs_slot writes them. SI units throughout. Checkpoints: study.save() writes a serial rs_slot
+// study's file (not wired to the command line here; rs_slot restarts are serial).
+#include <CLI/CLI.hpp>
+
+#include <burden/analysis/bed.hpp>
+#include <burden/analysis/field_output.hpp>
+#include <burden/analysis/fields.hpp>
+#include <burden/analysis/zones.hpp>
+#include <burden/burden.hpp>
+#include <burden/io/csv.hpp>
+#include <burden/io/field_map.hpp>
+#include <burden/io/progress.hpp>
+#include <burden/parallel/mpi_comm.hpp>
+#include <burden/parallel/output.hpp>
+#include <burden/scenes/slot_study_ranks.hpp>
+
+#include "rs_slot_setup.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+namespace {
+
+using namespace burden;
+using namespace rs_slot_setup;
+using parallel::MpiComm;
+
+template <class Model>
+int run(const Options& o, const MpiComm& world, int balance_every) {
+  constexpr bool gas_on = Solver<Model>::has_gas;
+  const bool root = world.rank() == 0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const scenes::SlotStudySettings ss = study_settings(o);
+  const scenes::SlotGeometry& g = ss.geometry;
+  parallel::DomainOptions opt;
+  opt.balance_every = balance_every;
+  scenes::DomainSlotStudy<Model, MpiComm> study(world, ss, materials(o), opt);
+  const std::string out = o.out + "/";
+  if (root) std::filesystem::create_directories(o.out);
+  world.barrier();
+
+  study.pour();
+  auto& dom = study.domain();
+  const std::int64_t poured = dom.totals().particles;  // collective: every rank takes part
+  if (root)
+    std::cout << "rs_slot_ranks: " << poured << " spheres of " << o.diameter * 1e3 << " mm on "
+              << world.size() << " ranks, slot " << g.width << " m x " << g.height << " m, gas "
+              << (gas_on ? "on (replicated mesh)" : "off") << ", balancer every " << balance_every << " steps\n"
+              << "rs_slot_ranks: " << dom.local().time_step_report().str() << "\n";
+  parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
+  parallel::TotalsCsv<Model, MpiComm> totals(dom, out + "totals.csv", {"discharged_mass_kg", "imbalance"});
+  auto progress = [&](const char* phase) {
+    const auto counts = dom.owned_counts();  // collective
+    const double imb = parallel::imbalance(counts);
+    const parallel::Totals t = dom.totals();
+    totals.row(dom, {root ? study.screws().discharged_mass() : 0.0, root ? imb : 0.0});
+    if (root)
+      std::printf("  %s t = %.3f s, %lld spheres, KE %.3e J, contacts %lld, imbalance %.3f, comm %.0f %%\n", phase,
+                  dom.local().time(), (long long)t.particles, t.kinetic_energy, (long long)t.contacts, imb,
+                  100.0 * dom.comm().comm_seconds() /
+                      std::max(1e-9, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()));
+  };
+
+  // 1. pour and settle (the gas closed)
+  std::uint64_t samples = 0;
+  study.settle([&] {
+    if (++samples % 20 == 0) progress("settle");
+  });
+  progress("settled");
+  vtk.particles(dom);
+
+  // 2. the gas on, discharge and charging
+  const double t0 = dom.local().time();
+  const std::int64_t particles_start = dom.totals().particles;
+  if constexpr (gas_on) {  // every rank's replica opens its inlets
+    auto& gs = dom.local().coupling().gas();
+    for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = t0;
+  }
+  // the solid fields of rank 0's gathered store, averaged over windows, as rs_slot writes them
+  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  double phi = 0;
+  {
+    const auto all = dom.gather_store();
+    double top = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) top = std::max(top, all.x[i].y);
+    const analysis::Region core{{0.25 * g.width, 0.15 * top, 0}, {0.75 * g.width, 0.75 * top, g.depth}};
+    if (root) phi = analysis::solid_fraction(all, dom.local().settings().box, core, o.diameter / 20);
+    if (root) std::cout << "rs_slot_ranks: settled at t = " << t0 << " s, bed top " << top << " m, solid fraction " << phi << "\n";
+  }
+  const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(phi, 0.1));
+  std::optional<io::CsvWriter> fields_csv;
+  if (root) {
+    auto h = analysis::SlabField::csv_header();
+    h.insert(h.begin(), "window_end_s");
+    h.push_back("zone");
+    fields_csv.emplace(out + "fields.csv", h);
+  }
+  int window = 0;
+  auto write_fields = [&] {
+    if (!root) return;
+    const analysis::FlowZones zones(field, v_ref);
+    const auto zone_map = zones.map();
+    const auto rows = field.csv_rows();
+    for (std::size_t c = 0; c < field.size(); ++c) {
+      auto row = rows[c];
+      row.insert(row.begin(), dom.local().time());
+      row.push_back(double(zone_map[c]));
+      fields_csv->row_values(row);
+    }
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "%04d", window++);
+    const std::string when = "t = " + io::format_number(dom.local().time() - o.average_window, 3) + " .. " +
+                             io::format_number(dom.local().time(), 3) + " s, " + std::to_string(world.size()) + " ranks";
+    io::FieldMapStyle st;
+    st.title = "solid velocity, " + when;
+    analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", field, st);
+    st.title = "flow zones, " + when;
+    analysis::write_zone_map(out + "flow_zones_" + tag + ".png", field, zones, st);
+    st.title = "solid fraction, " + when;
+    analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", field, st);
+  };
+  const auto sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
+  const auto steps = static_cast<std::uint64_t>(o.discharge_time / o.dt);
+  double next_window = t0 + o.average_window, next_snapshot = t0 + o.snapshot_every;
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    study.discharge_step([](std::uint64_t, const scenes::Removed&) {});
+    const double t = dom.local().time();
+    if (k % sample_every == 0) {
+      const auto all = dom.gather_store();  // collective
+      if (root) field.add(all);
+      if (k % (20 * sample_every) == 0) progress("discharge");
+    }
+    if (t >= next_window - 0.5 * o.dt) {
+      write_fields();
+      field.reset();
+      next_window += o.average_window;
+    }
+    if (t >= next_snapshot - 0.5 * o.dt) {
+      vtk.particles(dom);
+      if constexpr (gas_on) vtk.gas(dom);
+      next_snapshot += o.snapshot_every;
+    }
+  }
+  progress("end");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const parallel::Totals t = dom.totals();
+  const double comm_s = world.max(dom.comm().comm_seconds());
+  const auto end_store = dom.gather_store();
+  if (root) {
+    double m_max = 0;
+    for (double m : end_store.mass) m_max = std::max(m_max, m);
+    // the CI checker's summary (examples/check_example_outputs.cpp), as rs_slot writes it
+    io::CsvWriter summary(out + "summary.csv", {"case", "set_rate_kg_s", "discharge_s", "discharged_kg",
+                                                "discharged_count", "max_particle_kg", "particles_start",
+                                                "particles_end"});
+    summary.row("rs_slot_ranks", o.rate, dom.local().time() - t0, study.screws().discharged_mass(),
+                study.screws().discharged_count(), m_max, particles_start, t.particles);
+    const double dt_dis = dom.local().time() - t0;
+    std::cout << "\nrs_slot_ranks summary\n"
+              << "  " << world.size() << " ranks, " << t.particles << " spheres, dt " << o.dt << " s, "
+              << dom.local().step_count() << " steps, simulated " << dom.local().time() << " s\n"
+              << "  run time " << wall_s << " s, "
+              << static_cast<double>(dom.local().step_count()) * static_cast<double>(t.particles) / wall_s
+              << " particle-steps/s over all ranks; communication up to " << 100.0 * comm_s / wall_s
+              << " % of a rank's time; cuts moved " << dom.rebalances() << " times\n"
+              << "  discharge: set " << o.rate << " kg/s, measured " << study.screws().discharged_mass() / std::max(dt_dis, 1e-12)
+              << " kg/s (" << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass()
+              << " kg in " << dt_dis << " s)\n"
+              << "  output: " << o.out << "/ (particles.pvd with a piece per rank, gas.pvd, totals.csv, fields.csv, "
+              << "solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  parallel::MpiSession session(&argc, &argv);
+  MpiComm world;
+  Options o;
+  int balance_every = 500;
+  CLI::App app{"rs_slot_ranks: the COREX slot study (thesis ch. 4) on MPI ranks (mpirun -np N rs_slot_ranks ...)"};
+  add_options(app, o);
+  app.add_option("--balance-every", balance_every, "steps between moves of the cuts (0: never)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return world.rank() == 0 ? app.exit(e) : (e.get_exit_code());
+  }
+  try {
+    apply_preset(o);
+    return o.gas == "on" ? run<SlotGas>(o, world, balance_every) : run<SlotDem>(o, world, balance_every);
+  } catch (const std::exception& e) {
+    std::cerr << "rs_slot_ranks (rank " << world.rank() << "): error: " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks may wait in a collective call
+    return 1;
+  }
+}

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: MIT
+// The chapter-4 slot scene of the rs_slot examples (rs_slot.cpp, serial; rs_slot_ranks.cpp, on
+// MPI ranks): the models, the options and presets, the command line, and the study settings and
+// materials they give. SI units throughout.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <burden/burden.hpp>
+#include <burden/scenes/presets.hpp>
+#include <burden/scenes/slot_study.hpp>
+
+#include "checkpoint_options.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace rs_slot_setup {
+using namespace burden;
+
+struct SlotDem {
+  using contact = contact::ThesisLaw;
+};
+struct SlotGas {
+  using contact = contact::ThesisLaw;
+  using drag = drag::DiFelice;
+  using grid = fluid::Cartesian<2>;
+};
+
+struct Options {
+  std::string preset = "quick";
+  std::string gas = "on";
+  std::size_t particles = 0;    // 0: from the preset
+  double diameter = 0.06, density = 2500, youngs = 1e7, poisson = 0.3, friction = 0.3, restitution = 0.8;
+  double rolling = 1e-3, wall_friction = 0.3;
+  double dt = 7.5e-5;
+  double width = 0, height = 0, screw = 0, opening = 0, taper = 0;
+  double rate = -1;             // kg/s; < 0: from the preset
+  double settle_time = -1, discharge_time = -1;
+  double snapshot_every = -1, average_window = -1;
+  double inlet_velocity = 4.0, inlet_height = 0.6, inlet_width = 0.3, gas_temperature = 298.15;
+  double gas_density = 1.2, gas_viscosity = 1.8e-5;
+  int coupling_interval = 50;
+  int bands = 6;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string out = "rs_slot_out";
+  double progress_seconds = 5;
+  ::examples::CheckpointOptions checkpoints;
+};
+
+void apply_preset(Options& o) {
+  const bool thesis = o.preset == "thesis", tiny = o.preset == "tiny";
+  if (!thesis && !tiny && o.preset != "quick")
+    throw ParameterError("preset", "parameter 'preset' = '" + o.preset + "' is not known; allowed: quick, thesis, tiny");
+  if (o.gas != "on" && o.gas != "off")
+    throw ParameterError("gas", "parameter 'gas' = '" + o.gas + "' is not known; allowed: on, off");
+  // quick: half the slot's width and height, a quarter of the particles, the same physics;
+  // tiny (CI, seconds): 300 spheres in a 0.75 m x 1.2 m slot, 0.6 s of settling, 0.5 s of discharge
+  if (o.particles == 0) o.particles = thesis ? 25000 : tiny ? 300 : 6000;
+  if (o.width <= 0) o.width = thesis ? 3.0 : tiny ? 0.75 : 1.5;
+  if (o.height <= 0) o.height = thesis ? 6.6 : tiny ? 1.2 : 3.3;
+  if (o.screw <= 0) o.screw = 0.3 * o.width;
+  if (o.opening <= 0) o.opening = 4 * o.diameter;
+  // the thesis's 36.14 kg/s for the full slot; the quick slot is half as wide
+  if (o.rate < 0) o.rate = 36.14 * o.width / 3.0;
+  // the thesis shows its fields at 55 s and 368 s of discharge
+  if (o.settle_time < 0) o.settle_time = tiny ? 0.6 : 3.0;
+  if (o.discharge_time < 0) o.discharge_time = thesis ? 368.0 : tiny ? 0.5 : 8.0;
+  if (o.snapshot_every < 0) o.snapshot_every = thesis ? 23.0 : tiny ? 0.25 : 1.0;
+  if (o.average_window < 0) o.average_window = thesis ? 20.0 : tiny ? 0.25 : 2.0;
+}
+
+/// The slot study's settings the options give (the inlets closed: opened after settling).
+inline scenes::SlotStudySettings study_settings(const Options& o) {
+  scenes::SlotStudySettings ss;
+  scenes::SlotGeometry& g = ss.geometry;
+  g.width = o.width;
+  g.height = o.height;
+  g.depth = 4 * o.diameter;
+  g.taper = o.taper;
+  g.screw_length = o.screw;
+  g.opening_width = o.opening;
+  g.headroom = 1.1 * o.height + 1.0;  // the loose poured cloud is about twice the bed's height
+  g.wall_material = 1;
+  ss.species = {{o.particles, o.diameter, 0}};
+  ss.dt = o.dt;
+  ss.settle_time = o.settle_time;
+  ss.discharge_rate = o.rate;
+  ss.seed = o.seed;
+  ss.threads = o.threads;
+  // the gas mesh keeps the thesis's 0.15 m cells (20 x 44 over 3.0 m x 6.6 m)
+  ss.mesh_cells_x = std::max(1, static_cast<int>(std::lround(o.width / 0.15)));
+  ss.mesh_cells_y = std::max(1, static_cast<int>(std::lround(o.height / 0.15)));
+  ss.inlets.height = o.inlet_height;
+  ss.inlets.width = o.inlet_width;
+  ss.inlets.velocity = o.inlet_velocity;
+  ss.inlets.temperature = o.gas_temperature;  // chapter 4 has no heat: the gas is at the bed's
+  ss.inlets.start_time = 1e300;                // opened after settling (below)
+  ss.gas.ideal_gas = false;
+  ss.gas.density = o.gas_density;
+  ss.gas.viscosity = o.gas_viscosity;
+  ss.gas.temperature = o.gas_temperature;
+  ss.coupling_interval = o.coupling_interval;
+  return ss;
+}
+
+/// The burden (Table 4.1, then the options) and the wall.
+inline MaterialTable materials(const Options& o) {
+  MaterialTable mats;
+  Material burden_mat = scenes::thesis_burden_material();  // Table 4.1, then the options
+  burden_mat.density = o.density;
+  burden_mat.youngs_modulus = o.youngs;
+  burden_mat.poisson_ratio = o.poisson;
+  burden_mat.friction = o.friction;
+  burden_mat.rolling_friction = o.rolling;
+  burden_mat.restitution = o.restitution;
+  mats.add(burden_mat);
+  Material wall = burden_mat;
+  wall.name = "wall";
+  wall.friction = o.wall_friction;
+  mats.add(wall);
+  mats.set_pair(0, 1, PairOverride{o.wall_friction, {}, {}, {}});
+  return mats;
+}
+
+/// The scene's options on the command line (every physical parameter; `--help` lists them).
+inline void add_options(CLI::App& app, Options& o) {
+  app.add_option("--preset", o.preset,
+                 "quick (default: a half-size slot, minutes), thesis (25,000 spheres, 368 s) or tiny (CI: 300 spheres, seconds)");
+  app.add_option("--gas", o.gas, "on (Di Felice drag, the 0.15 m gas mesh) or off (solids only)")->capture_default_str();
+  app.add_option("--particles", o.particles, "number of spheres (default from the preset)");
+  app.add_option("--diameter", o.diameter, "sphere diameter, m")->capture_default_str();
+  app.add_option("--density", o.density, "particle density, kg/m^3")->capture_default_str();
+  app.add_option("--youngs-modulus", o.youngs, "Young's modulus, Pa")->capture_default_str();
+  app.add_option("--poisson", o.poisson, "Poisson ratio")->capture_default_str();
+  app.add_option("--friction", o.friction, "particle-particle sliding friction")->capture_default_str();
+  app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->capture_default_str();
+  app.add_option("--rolling-friction", o.rolling, "rolling friction mu_r, m (a lever arm; not in the thesis)")->capture_default_str();
+  app.add_option("--restitution", o.restitution, "coefficient of restitution")->capture_default_str();
+  app.add_option("--dt", o.dt, "time step, s")->capture_default_str();
+  app.add_option("--width", o.width, "slot width, m (default from the preset)");
+  app.add_option("--height", o.height, "slot height, m (default from the preset)");
+  app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m")->capture_default_str();
+  app.add_option("--screw-length", o.screw, "how far each screw reaches in from its wall, m (default 0.3 x width)");
+  app.add_option("--opening", o.opening, "width of the opening at each screw tip, m (default 4 d)");
+  app.add_option("--rate", o.rate, "discharge mass rate of both screws together, kg/s (default 36.14 x width / 3 m)");
+  app.add_option("--inlet-velocity", o.inlet_velocity, "gas inlet superficial velocity, m/s (thesis: 2, 4, 6)")->capture_default_str();
+  app.add_option("--inlet-height", o.inlet_height, "centre of each side-wall inlet above the floor, m")->capture_default_str();
+  app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->capture_default_str();
+  app.add_option("--gas-density", o.gas_density, "gas density, kg/m^3 (constant)")->capture_default_str();
+  app.add_option("--gas-viscosity", o.gas_viscosity, "gas viscosity, Pa s")->capture_default_str();
+  app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")->capture_default_str();
+  app.add_option("--settle-time", o.settle_time, "longest settling time before discharge, s (default 3; tiny 0.6)");
+  app.add_option("--discharge-time", o.discharge_time, "simulated discharge time, s (default from the preset)");
+  app.add_option("--snapshot-every", o.snapshot_every, "simulated seconds between snapshots (default from the preset)");
+  app.add_option("--average-window", o.average_window, "simulated seconds per averaged solid field (default from the preset)");
+  app.add_option("--bands", o.bands, "colour bands by initial height")->capture_default_str();
+  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
+  app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
+}
+
+}  // namespace rs_slot_setup
