@@ -21,6 +21,8 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include "mpi_check.hpp"
+
 #include "gas_scene.hpp"
 
 #include <algorithm>
@@ -32,21 +34,16 @@
 
 using namespace burden;
 using namespace burden::parallel;
+using test::check;
+using test::failures;
+using test::rel;
 
 namespace {
 struct Dem {
   using contact = contact::ThesisLaw;
 };
 
-int failures = 0;
 double cycle_scale = 1.0;  // --cycles-off: the same runs without removal (the round-off's own growth)
-void check(bool ok, const std::string& what, int rank) {
-  if (!ok) {
-    ++failures;
-    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
-  }
-}
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 /// The script: discharge below y_out, charge n spheres in a grid of nx x nz over the box's
 /// x-z extent, layers down from y_in; shifted a little each cycle so that no two cycles stack.
@@ -314,17 +311,10 @@ int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);
   if (argc >= 2 && std::string(argv[1]) == "--cycles-off") cycle_scale = 0;
   MpiComm world;
-  const int rank = world.rank();
-  try {
+  return test::verdict(world, "mpi_addrm", [&] {
     bed_cases(world);
     gas_case(world);
     refusals(world);
     crossing_after_removal(world);
-  } catch (const std::exception& e) {
-    std::printf("rank %d: exception: %s\n", rank, e.what());
-    ++failures;
-  }
-  const auto bad = world.max(static_cast<std::int64_t>(failures));
-  if (rank == 0) std::printf("%s\n", bad ? "mpi_addrm: FAILED" : "mpi_addrm: all checks passed");
-  return bad ? 1 : 0;
+  });
 }

@@ -29,6 +29,8 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include "mpi_check.hpp"
+
 #include "gas_scene.hpp"
 
 #include <algorithm>
@@ -43,6 +45,9 @@
 
 using namespace burden;
 using namespace burden::parallel;
+using test::check;
+using test::failures;
+using test::rel;
 
 namespace {
 struct Dem {
@@ -121,15 +126,7 @@ Scene crossing() {
   return c;
 }
 
-int failures = 0;
-void check(bool ok, const std::string& what, int rank) {
-  if (!ok) {
-    ++failures;
-    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
-  }
-}
 
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 /// A serial reference run against particles gathered by id: every id once, the largest position
 /// (nearest image) and velocity differences, and the reference's contacts, momentum and mass.
@@ -782,7 +779,13 @@ int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);
   MpiComm world;
   const int rank = world.rank();
-  try {
+  if (argc >= 2 && std::string(argv[1]) == "--bench") {  // timings, not checks
+    const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
+    const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
+    const int side = argc > 4 ? std::atoi(argv[4]) : 12;
+    return bench(layers, side, steps, world);
+  }
+  return test::verdict(world, "mpi_bed", [&] {
     if (argc >= 2 && std::string(argv[1]) == "--omp") {
       // OpenMP inside each rank: a bed big enough (>= 2048 per rank) for the threaded pair loop
       Scene c = bed(argc > 2 ? std::atoi(argv[2]) : 30, 12);
@@ -796,11 +799,6 @@ int main(int argc, char** argv) {
                   argc > 4 ? std::atof(argv[4]) : 0.04, 1e-9, world);
       compare_gas<test::GasHeatDem>(argc > 2 ? std::atoi(argv[2]) : 12, argc > 3 ? std::atoi(argv[3]) : 3000,
                                     argc > 4 ? std::atof(argv[4]) : 0.04, 1e-9, world);
-    } else if (argc >= 2 && std::string(argv[1]) == "--bench") {
-      const int layers = argc > 2 ? std::atoi(argv[2]) : 40;
-      const int steps = argc > 3 ? std::atoi(argv[3]) : 2000;
-      const int side = argc > 4 ? std::atoi(argv[4]) : 12;
-      return bench(layers, side, steps, world);
     } else {
       // the settled bed is some 4 cm deep: a cut at 2.5 cm keeps ghosts and migration busy
       DomainOptions low;
@@ -830,11 +828,5 @@ int main(int argc, char** argv) {
       restarts_gas<GasHeatAgesDem>("gas+heat+ages", 6, 410, 390, 0.04, world);
       refusals(bed(9), low, world);
     }
-  } catch (const std::exception& e) {
-    std::printf("rank %d: exception: %s\n", rank, e.what());
-    ++failures;
-  }
-  const auto bad = world.max(static_cast<std::int64_t>(failures));
-  if (rank == 0) std::printf("%s\n", bad ? "mpi_bed: FAILED" : "mpi_bed: all checks passed");
-  return bad ? 1 : 0;
+  });
 }

@@ -19,6 +19,8 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include "mpi_check.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +31,9 @@
 
 using namespace burden;
 using namespace burden::parallel;
+using test::check;
+using test::failures;
+using test::rel;
 
 namespace {
 struct Radiating {
@@ -98,15 +103,7 @@ Scene hot_bed(int layers = 9, int side = 6) {
   return c;
 }
 
-int failures = 0;
-void check(bool ok, const std::string& what, int rank) {
-  if (!ok) {
-    ++failures;
-    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
-  }
-}
 
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 struct IdT {
   std::uint64_t id;
@@ -282,8 +279,7 @@ void bad_on_one_rank(const MpiComm& world) {
 int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);
   MpiComm world;
-  const int rank = world.rank();
-  try {
+  return test::verdict(world, "mpi_heat", [&] {
     if (argc >= 2 && std::string(argv[1]) == "--bed") {  // a bigger bed, for the costs in docs/scaling.md
       const int layers = argc > 2 ? std::atoi(argv[2]) : 20, side = argc > 3 ? std::atoi(argv[3]) : 12;
       const int steps = argc > 4 ? std::atoi(argv[4]) : 2000;
@@ -296,11 +292,5 @@ int main(int argc, char** argv) {
       compare<Radiating>("still", still_lattice(hot_bed()), 2000, false, 1e-12, world);
       bad_on_one_rank(world);
     }
-  } catch (const std::exception& e) {
-    std::printf("rank %d: exception: %s\n", rank, e.what());
-    ++failures;
-  }
-  const auto bad = world.max(static_cast<std::int64_t>(failures));
-  if (rank == 0) std::printf("%s\n", bad ? "mpi_heat: FAILED" : "mpi_heat: all checks passed");
-  return bad ? 1 : 0;
+  });
 }

@@ -22,6 +22,8 @@
 #include <burden/analysis/fields.hpp>
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
+
+#include "mpi_check.hpp"
 #include <burden/scenes/slot_study_ranks.hpp>
 
 #include "../scenes/tiny_slot.hpp"
@@ -36,19 +38,14 @@
 
 using namespace burden;
 using namespace burden::parallel;
+using test::check;
+using test::failures;
+using test::rel;
 
 namespace {
 using Study = scenes::SlotStudy<test::HotSlot, scenes::CentralBand>;
 using Ranks = scenes::DomainSlotStudy<test::HotSlot, MpiComm, scenes::CentralBand>;
 
-int failures = 0;
-void check(bool ok, const std::string& what, int rank) {
-  if (!ok) {
-    ++failures;
-    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
-  }
-}
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 scenes::SlotStudySettings settings() {
   auto ss = test::tiny_settings(300, 250);
@@ -300,19 +297,12 @@ int main(int argc, char** argv) {
   const std::string dir = (fs::temp_directory_path() / ("burden_mpi_slot_" + std::to_string(world.size()))).string();
   if (rank == 0) fs::create_directories(dir);
   world.barrier();
-  try {
+  const int status = test::verdict(world, "mpi_slot", [&] {
     settle_case(world, dir + "/settled.ckpt");
     discharge_case(world, dir, 1);
     discharge_case(world, dir, 0);
     pour_case(world);
-  } catch (const std::exception& e) {
-    std::printf("rank %d: exception: %s\n", rank, e.what());
-    ++failures;
-  }
-  const auto bad = world.max(static_cast<std::int64_t>(failures));
-  if (rank == 0) {
-    fs::remove_all(dir);
-    std::printf("%s\n", bad ? "mpi_slot: FAILED" : "mpi_slot: all checks passed");
-  }
-  return bad ? 1 : 0;
+  });
+  if (rank == 0) fs::remove_all(dir);
+  return status;
 }

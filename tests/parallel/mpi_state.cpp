@@ -20,6 +20,8 @@
 #include <burden/parallel/domain.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 
+#include "mpi_check.hpp"
+
 #include "gas_scene.hpp"
 
 #include <algorithm>
@@ -33,19 +35,15 @@
 
 using namespace burden;
 using namespace burden::parallel;
+using test::check;
+using test::failures;
+using test::rel;
 
 namespace {
 struct Dem {
   using contact = contact::ThesisLaw;
 };
 
-int failures = 0;
-void check(bool ok, const std::string& what, int rank) {
-  if (!ok) {
-    ++failures;
-    if (rank == 0) std::printf("FAILED: %s\n", what.c_str());
-  }
-}
 
 struct Scene {
   MaterialTable mt;
@@ -391,21 +389,14 @@ void bench(int layers, int side, int steps, const MpiComm& world) {
 int main(int argc, char** argv) {
   MpiSession session(&argc, &argv);
   MpiComm world;
-  const int rank = world.rank();
   if (argc >= 2 && std::string(argv[1]) == "--bench") {
     bench(argc > 2 ? std::atoi(argv[2]) : 20, argc > 3 ? std::atoi(argv[3]) : 12, argc > 4 ? std::atoi(argv[4]) : 2000, world);
     return 0;
   }
-  try {
+  return test::verdict(world, "mpi_state", [&] {
     auto_dt(world);
     good_state(world);
     good_state_heat(world);
     good_state_gas(world);
-  } catch (const std::exception& e) {
-    std::printf("rank %d: exception: %s\n", rank, e.what());
-    ++failures;
-  }
-  const auto bad = world.max(static_cast<std::int64_t>(failures));
-  if (rank == 0) std::printf("%s\n", bad ? "mpi_state: FAILED" : "mpi_state: all checks passed");
-  return bad ? 1 : 0;
+  });
 }
