@@ -415,10 +415,7 @@ class DomainSolver {
       Reader r(b);
       while (!r.done()) unpack_particle(all, r);
     }
-    std::vector<std::uint32_t> order(all.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
-    all.permute(order);
+    sort_by_id(all);
     for (auto& x : all.x) x = global_.box.wrap(x);
     return all;
   }
@@ -512,10 +509,7 @@ class DomainSolver {
             for (std::uint64_t k = 0; k < na; ++k) ages.push_back(r.template get<heat::CarriedAge>());
           }
         }
-        std::vector<std::uint32_t> order(all.size());
-        for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
-        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
-        all.permute(order);
+        const std::vector<std::uint32_t> order = sort_by_id(all);
         std::vector<Vec3> xs(order.size());
         for (std::size_t k = 0; k < order.size(); ++k) xs[k] = x_build[order[k]];
         solver_type whole = solver_;  // the scene, law and clock; the rest is replaced
@@ -583,6 +577,15 @@ class DomainSolver {
   void set_checkpoint_composition_tail(std::string tail) { composition_tail_ = std::move(tail); }
 
  private:
+  /// Put a gathered store in id order (the serial run's); returns the permutation applied.
+  static std::vector<std::uint32_t> sort_by_id(particles_type& all) {
+    std::vector<std::uint32_t> order(all.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+    all.permute(order);
+    return order;
+  }
+
   std::size_t write_checkpoint(const std::string& path, const solver_type& s,
                                const std::function<void(io::CheckpointWriter&)>& extra, const io::WriteHook& hook) const {
     if (composition_tail_.empty()) return io::save_checkpoint(path, s, extra, hook);

@@ -529,7 +529,10 @@ class TopCharger {
     // lands lower than they can vouch for is done again with all of them)
     constexpr double none = -std::numeric_limits<double>::infinity();
     std::vector<double> top(ncol, none);
-    for (std::size_t i = 0; i < n; ++i) top[col_of(p.x[i])] = std::max(top[col_of(p.x[i])], p.x[i].y + p.radius[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      double& t = top[col_of(p.x[i])];
+      t = std::max(t, p.x[i].y + p.radius[i]);
+    }
     {
       const std::vector<double> tops = A::all_gather(run, top);
       for (std::size_t k = 0; k < tops.size(); ++k) top[k % ncol] = std::max(top[k % ncol], tops[k]);
