@@ -65,6 +65,7 @@ int run(const Options& o) {
   io::VtkSeries series(out + "particles.pvd");
   io::VtkSeries gas_series(out + "gas.pvd");
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  ChosenTimes chosen(o.snapshot_times, o.average_window, field);  // --snapshot-times
   const std::vector<std::string> history_header = {"time_s", "phase", "particles", "kinetic_energy_J", "contacts",
                                                    "max_overlap_ratio", "discharged_mass_kg", "set_mass_kg",
                                                    "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"};
@@ -86,6 +87,13 @@ int run(const Options& o) {
       field.load(in);
       in.finish();
       band.insert(bands.begin(), bands.end());
+      if (r.has("app:rs_slot:times")) {
+        auto ct = r.section("app:rs_slot:times");
+        chosen.load(ct);
+        ct.finish();
+      } else if (!chosen.empty()) {  // a checkpoint of a build before --snapshot-times
+        std::cout << "rs_slot: the checkpoint holds no --snapshot-times windows: those open at its time start now\n";
+      }
     });
     std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
               << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
@@ -127,6 +135,10 @@ int run(const Options& o) {
       series.save(s);
       gas_series.save(s);
       field.save(s);
+      if (!chosen.empty()) {
+        auto& ct = w.section("app:rs_slot:times");
+        chosen.save(ct);
+      }
     });
     policy.written(solver.time(), solver.step_count());
     return std::to_string(bytes / 1024) + " KiB in " +
@@ -146,17 +158,18 @@ int run(const Options& o) {
     return 0;
   };
 
-  auto snapshot = [&](const std::string& title) {
-    char name[64];
-    std::snprintf(name, sizeof name, "particles_%04d", rs.frame);
+  // a snapshot: particles_<frame> (or particles_<tag> at a chosen time) and the gas beside it
+  auto snapshot = [&](const std::string& title, const std::string& tag = {}) {
+    char numbered[16];
+    std::snprintf(numbered, sizeof numbered, "%04d", rs.frame);
+    const std::string name = "particles_" + (tag.empty() ? std::string(numbered) : tag);
     const auto& p = solver.particles();
     std::vector<double> b(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) b[i] = band.count(p.id[i]) ? band[p.id[i]] : -1;
     io::write_particles_vtp(out + name + ".vtp", p, {{"height_band", b}});
     series.add(solver.time(), out + name + ".vtp");  // a path from here, as VtkSeries wants
     if constexpr (gas_on) {
-      char gname[64];
-      std::snprintf(gname, sizeof gname, "gas_%04d.vti", rs.frame);
+      const std::string gname = "gas_" + (tag.empty() ? std::string(numbered) : tag) + ".vti";
       io::write_gas_vti(out + gname, solver.gas());
       gas_series.add(solver.time(), out + gname);
     }
@@ -242,19 +255,18 @@ int run(const Options& o) {
   const std::size_t particles_start = rs.particles_start;
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, phi);
   // the averaged solid fields, their flow zones, and the gas, as CSV, VTK and PNG
-  auto write_fields = [&](const analysis::SlabField& f) {
+  // one averaged field as maps (PNG), VTK and CSV rows (into `csv`), named by `tag`
+  auto write_field_files = [&](const analysis::SlabField& f, const std::string& tag, const std::string& when,
+                               io::CsvWriter& csv) {
     const analysis::FlowZones zones(f, v_ref);
     const auto zone_map = zones.map();
+    const auto rows = f.csv_rows();
     for (std::size_t c = 0; c < f.size(); ++c) {
-      auto row = f.csv_rows()[c];
+      auto row = rows[c];
       row.insert(row.begin(), solver.time());
       row.push_back(double(zone_map[c]));
-      fields_csv->row_values(row);
+      csv.row_values(row);
     }
-    char tag[32];
-    std::snprintf(tag, sizeof tag, "%04d", rs.window++);
-    const std::string when = "t = " + io::format_number(solver.time() - o.average_window, 3) + " .. " +
-                             io::format_number(solver.time(), 3) + " s";
     io::FieldMapStyle st;
     st.title = "solid velocity, " + when;
     analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", f, st);
@@ -285,6 +297,25 @@ int run(const Options& o) {
       io::write_field_map(out + "porosity_" + tag + ".png", fg, eps, gst);
     }
   };
+  auto write_fields = [&](const analysis::SlabField& f) {  // the next back-to-back window
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "%04d", rs.window++);
+    write_field_files(f, tag,
+                      "t = " + io::format_number(solver.time() - o.average_window, 3) + " .. " +
+                          io::format_number(solver.time(), 3) + " s",
+                      *fields_csv);
+  };
+  auto write_chosen = [&](std::size_t k) {  // a --snapshot-times time: its own window and a snapshot
+    const std::string tag = chosen.tag(k);
+    const std::string when = io::format_number(chosen.window_start(k), 4) + " .. " +
+                             io::format_number(chosen.time(k), 4) + " s of discharge";
+    io::CsvWriter csv(out + "fields_" + tag + ".csv", fields_header);
+    write_field_files(chosen.field(k), tag, when, csv);
+    snapshot("after " + io::format_number(chosen.time(k), 4) + " s of discharge at " + io::format_number(o.rate, 3) +
+                 " kg/s (t = " + io::format_number(solver.time(), 4) + " s)",
+             tag);
+    chosen.written(k);
+  };
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
   const std::uint64_t end = rs.discharge_from + discharge_steps;
   while (solver.step_count() < end) {
@@ -296,6 +327,7 @@ int run(const Options& o) {
     if (solver.step_count() % sample_every == 0) {
       record("discharge", study.screws().discharged_mass(), o.rate * (solver.time() - t0));
       field.add(solver.particles());
+      chosen.sample(solver.time() - t0, solver.particles(), o.dt);
     }
     if (solver.time() >= rs.next_window - 0.5 * o.dt) {
       write_fields(field);
@@ -306,8 +338,11 @@ int run(const Options& o) {
       snapshot("discharge at " + io::format_number(o.rate, 3) + " kg/s, t = " + io::format_number(solver.time(), 3) + " s");
       rs.next_snapshot += o.snapshot_every;
     }
+    while (const auto k = chosen.due(solver.time() - t0, o.dt)) write_chosen(*k);
     if (stop_now()) return stopped();
   }
+  // a time at the very end (the step count rounds the discharge time down by up to one step)
+  while (const auto k = chosen.due(o.discharge_time, o.dt)) write_chosen(*k);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock0).count();
   {  // the CI checker's summary (examples/check_example_outputs.cpp)
@@ -340,7 +375,8 @@ int run(const Options& o) {
               << "\n";
   }
   std::cout << "  output: " << o.out
-            << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, summary.csv)\n";
+            << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, summary.csv; "
+               "*_at_<T>s.* at the --snapshot-times)\n";
   // the accuracy study's estimate for these settings (analysis/accuracy.hpp, docs/accuracy.md)
   std::cout << analysis::accuracy_summary("slot", {"velocity_field", "discharged_mass"},
                                           solver.time_step_report().fraction_rayleigh(),

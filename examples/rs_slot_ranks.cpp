@@ -99,36 +99,57 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (root) std::cout << "rs_slot_ranks: settled at t = " << t0 << " s, bed top " << top << " m, solid fraction " << phi << "\n";
   }
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(phi, 0.1));
-  std::optional<io::CsvWriter> fields_csv;
-  if (root) {
+  const std::vector<std::string> fields_header = [] {
     auto h = analysis::SlabField::csv_header();
     h.insert(h.begin(), "window_end_s");
     h.push_back("zone");
-    fields_csv.emplace(out + "fields.csv", h);
-  }
+    return h;
+  }();
+  std::optional<io::CsvWriter> fields_csv;
+  if (root) fields_csv.emplace(out + "fields.csv", fields_header);
   int window = 0;
-  auto write_fields = [&] {
-    if (!root) return;
-    const analysis::FlowZones zones(field, v_ref);
+  // one averaged field (rank 0) as maps and CSV rows, named by `tag`
+  auto write_field_files = [&](const analysis::SlabField& f, const std::string& tag, const std::string& when,
+                               io::CsvWriter& csv) {
+    const analysis::FlowZones zones(f, v_ref);
     const auto zone_map = zones.map();
-    const auto rows = field.csv_rows();
-    for (std::size_t c = 0; c < field.size(); ++c) {
+    const auto rows = f.csv_rows();
+    for (std::size_t c = 0; c < f.size(); ++c) {
       auto row = rows[c];
       row.insert(row.begin(), dom.local().time());
       row.push_back(double(zone_map[c]));
-      fields_csv->row_values(row);
+      csv.row_values(row);
     }
-    char tag[32];
-    std::snprintf(tag, sizeof tag, "%04d", window++);
-    const std::string when = "t = " + io::format_number(dom.local().time() - o.average_window, 3) + " .. " +
-                             io::format_number(dom.local().time(), 3) + " s, " + std::to_string(world.size()) + " ranks";
     io::FieldMapStyle st;
     st.title = "solid velocity, " + when;
-    analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", field, st);
+    analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", f, st);
     st.title = "flow zones, " + when;
-    analysis::write_zone_map(out + "flow_zones_" + tag + ".png", field, zones, st);
+    analysis::write_zone_map(out + "flow_zones_" + tag + ".png", f, zones, st);
     st.title = "solid fraction, " + when;
-    analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", field, st);
+    analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", f, st);
+  };
+  const std::string ranks = ", " + std::to_string(world.size()) + " ranks";
+  auto write_fields = [&] {  // the next back-to-back window
+    if (!root) return;
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "%04d", window++);
+    write_field_files(field, tag,
+                      "t = " + io::format_number(dom.local().time() - o.average_window, 3) + " .. " +
+                          io::format_number(dom.local().time(), 3) + " s" + ranks,
+                      *fields_csv);
+  };
+  ChosenTimes chosen(o.snapshot_times, o.average_window, field);  // --snapshot-times (sums on rank 0)
+  auto write_chosen = [&](std::size_t k) {                         // collective: the snapshot
+    if (root) {
+      io::CsvWriter csv(out + "fields_" + chosen.tag(k) + ".csv", fields_header);
+      write_field_files(chosen.field(k), chosen.tag(k),
+                        io::format_number(chosen.window_start(k), 4) + " .. " + io::format_number(chosen.time(k), 4) +
+                            " s of discharge" + ranks,
+                        csv);
+    }
+    vtk.particles(dom);
+    if constexpr (gas_on) vtk.gas(dom);
+    chosen.written(k);
   };
   const auto sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
   const auto steps = static_cast<std::uint64_t>(o.discharge_time / o.dt);
@@ -138,7 +159,10 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     const double t = dom.local().time();
     if (k % sample_every == 0) {
       const auto all = dom.gather_store();  // collective
-      if (root) field.add(all);
+      if (root) {
+        field.add(all);
+        chosen.sample(t - t0, all, o.dt);
+      }
       if (k % (20 * sample_every) == 0) progress("discharge");
     }
     if (t >= next_window - 0.5 * o.dt) {
@@ -151,7 +175,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       if constexpr (gas_on) vtk.gas(dom);
       next_snapshot += o.snapshot_every;
     }
+    while (const auto c = chosen.due(t - t0, o.dt)) write_chosen(*c);
   }
+  while (const auto c = chosen.due(o.discharge_time, o.dt)) write_chosen(*c);  // the step count rounds down
   progress("end");
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const parallel::Totals t = dom.totals();

@@ -5,7 +5,9 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <burden/analysis/fields.hpp>
 #include <burden/burden.hpp>
+#include <burden/io/draw.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 
@@ -13,7 +15,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace rs_slot_setup {
 using namespace burden;
@@ -38,6 +42,7 @@ struct Options {
   double rate = -1;             // kg/s; < 0: from the preset
   double settle_time = -1, discharge_time = -1;
   double snapshot_every = -1, average_window = -1;
+  std::vector<double> snapshot_times;  // s of discharge; empty: from the preset
   double inlet_velocity = 4.0, inlet_height = 0.6, inlet_width = 0.3, gas_temperature = 298.15;
   double gas_density = 1.2, gas_viscosity = 1.8e-5;
   int coupling_interval = 50;
@@ -69,7 +74,70 @@ void apply_preset(Options& o) {
   if (o.discharge_time < 0) o.discharge_time = thesis ? 368.0 : tiny ? 0.5 : 8.0;
   if (o.snapshot_every < 0) o.snapshot_every = thesis ? 23.0 : tiny ? 0.25 : 1.0;
   if (o.average_window < 0) o.average_window = thesis ? 20.0 : tiny ? 0.25 : 2.0;
+  require("discharge-time", o.discharge_time, Range::positive(), "s");
+  require("average-window", o.average_window, Range::positive(), "s");
+  if (o.snapshot_times.empty()) {  // the preset's times, those within the discharge
+    if (thesis) o.snapshot_times = {55.0, 368.0};
+    if (tiny) o.snapshot_times = {0.2, 0.5};  // CI: one window clipped at the discharge's start, one at its end
+    std::erase_if(o.snapshot_times, [&](double t) { return t > o.discharge_time; });
+  }
+  for (double t : o.snapshot_times)
+    require("snapshot-times", t, Range::left_open(0.0, o.discharge_time), "s of discharge");
+  std::sort(o.snapshot_times.begin(), o.snapshot_times.end());
+  o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
 }
+
+/// The fields and snapshots at chosen discharge times (--snapshot-times; the thesis shows its
+/// fields at 55 s and 368 s). Each chosen time T averages its own window [T - w, T] of discharge
+/// time (w the --average-window; clipped at the discharge's start), apart from the back-to-back
+/// windows, so a chosen time need not fall on a window's end. Times are seconds of discharge.
+class ChosenTimes {
+ public:
+  ChosenTimes(std::vector<double> times, double window, const analysis::SlabField& shape)
+      : times_(std::move(times)), window_(window), written_(times_.size(), 0), fields_(times_.size(), shape) {
+    for (auto& f : fields_) f.reset();
+  }
+  /// A sample at discharge time td goes into every window still open that holds td.
+  template <class P>
+  void sample(double td, const P& particles, double dt) {
+    for (std::size_t k = 0; k < times_.size(); ++k)
+      if (!written_[k] && td >= times_[k] - window_ - 0.5 * dt && td <= times_[k] + 0.5 * dt) fields_[k].add(particles);
+  }
+  /// The first chosen time due at td and not yet written.
+  std::optional<std::size_t> due(double td, double dt) const {
+    for (std::size_t k = 0; k < times_.size(); ++k)
+      if (!written_[k] && td >= times_[k] - 0.5 * dt) return k;
+    return std::nullopt;
+  }
+  void written(std::size_t k) { written_[k] = 1; }
+  const analysis::SlabField& field(std::size_t k) const { return fields_[k]; }
+  double time(std::size_t k) const { return times_[k]; }
+  /// When the window of time k began (discharge time).
+  double window_start(std::size_t k) const { return std::max(0.0, times_[k] - window_); }
+  /// The file-name tag of time k: "at_55s".
+  std::string tag(std::size_t k) const { return "at_" + io::format_number(times_[k], 6) + "s"; }
+  bool empty() const noexcept { return times_.empty(); }
+
+  /// Checkpoints: the chosen times (checked), which are written, and each open window's sums.
+  template <class Out>
+  void save(Out& out) const {
+    out.put(times_, written_);
+    for (const auto& f : fields_) f.save(out);
+  }
+  template <class In>
+  void load(In& in) {
+    std::vector<double> times;
+    in.get(times, written_);
+    if (times != times_) in.fail("the checkpoint's --snapshot-times differ from these options");
+    for (auto& f : fields_) f.load(in);
+  }
+
+ private:
+  std::vector<double> times_;
+  double window_;
+  std::vector<std::uint8_t> written_;
+  std::vector<analysis::SlabField> fields_;
+};
 
 /// The slot study's settings the options give (the inlets closed: opened after settling).
 inline scenes::SlotStudySettings study_settings(const Options& o) {
@@ -155,6 +223,10 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--discharge-time", o.discharge_time, "simulated discharge time, s (default from the preset)");
   app.add_option("--snapshot-every", o.snapshot_every, "simulated seconds between snapshots (default from the preset)");
   app.add_option("--average-window", o.average_window, "simulated seconds per averaged solid field (default from the preset)");
+  app.add_option("--snapshot-times", o.snapshot_times,
+                 "seconds of discharge at which to write a snapshot and the fields averaged over the --average-window "
+                 "before it, as *_at_<T>s files, comma-separated (default: thesis 55,368; quick none)")
+      ->delimiter(',');
   app.add_option("--bands", o.bands, "colour bands by initial height")->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->capture_default_str();
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
