@@ -615,7 +615,9 @@ void band_means(const FieldSeries& f, const Window& w, double band, double lo, d
 
 void chapter5(const std::vector<std::string>& dirs, const fs::path& out, Md& md) {
   md << "## Chapter 5: discharge rate and heating (discharge_rate)\n\n";
-  const std::vector<HeatCase> cases = read_heat_cases(dirs);
+  std::vector<HeatCase> cases = read_heat_cases(dirs);
+  // the thesis's order, highest rate first, whichever folders the cases came from
+  std::stable_sort(cases.begin(), cases.end(), [](const HeatCase& a, const HeatCase& b) { return a.rate > b.rate; });
   const double tc = common_time(cases);
   io::LinePlot temp(760, 460), profile(760, 460);
   temp.title("mean bed temperature").x_label("time since the hot gas (s)").y_label("C");

@@ -99,3 +99,41 @@ TEST_CASE("plot: log axes skip non-positive and non-finite points", "[io][plot]"
   tiny.title("too small").y_label("y");
   CHECK_THROWS_AS(tiny.render(), std::invalid_argument);
 }
+
+TEST_CASE("plot: the automatic legend takes the corner with the fewest data", "[io][plot]") {
+  // the legend box's frame colour (plot.hpp) and where it lands: left or right half, top or bottom
+  const Rgb frame{160, 160, 160};
+  const auto legend_at = [&](const Image& img) {
+    long sx = 0, sy = 0, n = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x)
+        if (img.at(x, y) == frame) { sx += x; sy += y; ++n; }
+    REQUIRE(n > 0);
+    return std::pair<bool, bool>{sx / n > img.width() / 2, sy / n < img.height() / 2};  // right, top
+  };
+  // curves that rise to a plateau (as the bed temperature does) fill the top right
+  std::vector<double> t, a, b;
+  for (int i = 0; i <= 100; ++i) {
+    t.push_back(i);
+    a.push_back(1 - std::exp(-i / 15.0));
+    b.push_back(0.9 * (1 - std::exp(-i / 15.0)));
+  }
+  LinePlot rising(640, 400);
+  rising.add("a", t, a).add("b", t, b);
+  const auto [right, top] = legend_at(rising.render());
+  CHECK_FALSE((right && top));  // not over the plateau (top left and bottom right are free)
+  // falling curves leave the top right free
+  for (double& v : a) v = 1 - v;
+  for (double& v : b) v = 1 - v;
+  LinePlot falling(640, 400);
+  falling.add("a", t, a).add("b", t, b);
+  const auto [right2, top2] = legend_at(falling.render());
+  CHECK(right2);
+  CHECK(top2);
+  // a fixed corner stays where it is told
+  LinePlot fixed(640, 400);
+  fixed.add("a", t, a).legend(Corner::top_left);
+  const auto [right3, top3] = legend_at(fixed.render());
+  CHECK_FALSE(right3);
+  CHECK(top3);
+}

@@ -3,6 +3,7 @@
 // work-precision and curve figures. Data are whatever SI quantities the caller plots.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -19,7 +20,9 @@ namespace burden::io {
 
 enum class Scale { linear, log };
 enum class Style { line, markers, line_and_markers };
-enum class Corner { top_right, top_left, bottom_right, bottom_left };
+/// Where the legend goes; `automatic` (the default) takes the corner its box hides the fewest
+/// data in (top right, top left, bottom right, bottom left first on a tie).
+enum class Corner { top_right, top_left, bottom_right, bottom_left, automatic };
 
 struct Series {
   std::string name;
@@ -251,7 +254,12 @@ class LinePlot {
     if (!title_.empty()) draw_label(img, left + pw / 2, top / 2, title_, ink, s, Align::center);
     if (!xl_.empty()) draw_label(img, left + pw / 2, h_ - pad - th / 2, xl_, ink, s, Align::center);
     if (!yl_.empty()) draw_text_vertical(img, pad + th / 2, top + ph / 2, yl_, ink, s);
-    if (show_legend_) draw_legend(img, left, top, pw, ph);
+    if (show_legend_) {
+      const auto [bw, bh] = legend_size();
+      Corner corner = legend_;
+      if (corner == Corner::automatic && bw > 0) corner = emptiest_corner(bw, bh, pw, ph, X, Y);
+      draw_legend(img, left, top, pw, ph, corner);
+    }
     return img;
   }
 
@@ -277,20 +285,71 @@ class LinePlot {
     return {lo, hi};
   }
 
-  void draw_legend(Image& img, int left, int top, int pw, int ph) const {
+  std::vector<const Series*> named_series() const {
     std::vector<const Series*> named;
     for (const Series& sr : series_)
       if (!sr.name.empty()) named.push_back(&sr);
-    if (named.empty()) return;
+    return named;
+  }
+  /// The legend box's width and height in pixels (0 x 0 without named series).
+  std::pair<int, int> legend_size() const {
+    const auto named = named_series();
+    if (named.empty()) return {0, 0};
     const int s = ts_, th = text_height(s), row = th + 4 * s, sample = 10 * s, pad = 4 * s;
     int tw = 0;
     for (const Series* sr : named) tw = std::max(tw, text_width(sr->name, s));
-    const int bw = pad + sample + pad + tw + pad, bh = pad + static_cast<int>(named.size()) * row - 4 * s + pad;
-    const int m = 3 * s;
-    const bool at_right = legend_ == Corner::top_right || legend_ == Corner::bottom_right;
-    const bool at_top = legend_ == Corner::top_right || legend_ == Corner::top_left;
-    const int x0 = at_right ? left + pw - m - bw : left + m;
-    const int y0 = at_top ? top + m : top + ph - m - bh;
+    return {pad + sample + pad + tw + pad, pad + static_cast<int>(named.size()) * row - 4 * s + pad};
+  }
+  /// The legend box's top-left corner in the plot area's coordinates.
+  std::pair<int, int> legend_origin(Corner c, int bw, int bh, int pw, int ph) const {
+    const int m = 3 * ts_;
+    const bool at_right = c == Corner::top_right || c == Corner::bottom_right;
+    const bool at_top = c == Corner::top_right || c == Corner::top_left;
+    return {at_right ? pw - m - bw : m, at_top ? m : ph - m - bh};
+  }
+  /// The corner whose legend box covers the fewest data: points, and lines sampled every 2 px.
+  template <class FX, class FY>
+  Corner emptiest_corner(int bw, int bh, int pw, int ph, const FX& X, const FY& Y) const {
+    const Corner order[4] = {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left};
+    std::array<double, 4> hidden{};
+    for (int k = 0; k < 4; ++k) {
+      const auto [x0, y0] = legend_origin(order[k], bw, bh, pw, ph);
+      const auto inside = [&](double px, double py) { return px >= x0 && px <= x0 + bw && py >= y0 && py <= y0 + bh; };
+      for (const Series& sr : series_) {
+        bool have_prev = false;
+        double qx = 0, qy = 0;
+        for (std::size_t i = 0; i < sr.x.size(); ++i) {
+          if (!usable(sr.x[i], xs_) || !usable(sr.y[i], ys_)) {
+            have_prev = false;
+            continue;
+          }
+          const double px = X(sr.x[i]), py = Y(sr.y[i]);
+          if (sr.style != Style::markers && have_prev) {
+            const int n = std::max(1, static_cast<int>(std::hypot(px - qx, py - qy) / 2));
+            for (int j = 1; j <= n; ++j) {
+              const double w = double(j) / n;
+              hidden[k] += inside(qx + w * (px - qx), qy + w * (py - qy));
+            }
+          } else {
+            hidden[k] += inside(px, py);
+          }
+          qx = px;
+          qy = py;
+          have_prev = true;
+        }
+      }
+    }
+    return order[std::min_element(hidden.begin(), hidden.end()) - hidden.begin()];
+  }
+
+  void draw_legend(Image& img, int left, int top, int pw, int ph, Corner corner) const {
+    const auto named = named_series();
+    if (named.empty()) return;
+    const int s = ts_, th = text_height(s), row = th + 4 * s, sample = 10 * s, pad = 4 * s;
+    const auto [bw, bh] = legend_size();
+    if (corner == Corner::automatic) corner = Corner::top_right;
+    const auto [cx0, cy0] = legend_origin(corner, bw, bh, pw, ph);
+    const int x0 = left + cx0, y0 = top + cy0;
     fill_rect(img, x0, y0, x0 + bw, y0 + bh, {255, 255, 255}, 0.92);
     draw_rect(img, x0, y0, x0 + bw, y0 + bh, {160, 160, 160});
     for (std::size_t k = 0; k < named.size(); ++k) {
@@ -310,7 +369,7 @@ class LinePlot {
   std::string title_, xl_, yl_;
   Scale xs_ = Scale::linear, ys_ = Scale::linear;
   std::optional<std::pair<double, double>> xr_, yr_;
-  Corner legend_ = Corner::top_right;
+  Corner legend_ = Corner::automatic;
   bool show_legend_ = true;
   int ts_ = 2;
   std::vector<Series> series_;
