@@ -184,7 +184,7 @@ int run(const Options& o) {
                          return io::category(static_cast<std::size_t>(b[i]));
                        },
                        st, &solver.walls());
-    ++rs.frame;
+    if (tag.empty()) ++rs.frame;  // the numbered series stays without gaps
   };
   auto gas_numbers = [&](double& inflow, double& dp, int& it) {
     inflow = dp = 0;
