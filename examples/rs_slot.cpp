@@ -69,12 +69,7 @@ int run(const Options& o) {
   const std::vector<std::string> history_header = {"time_s", "phase", "particles", "kinetic_energy_J", "contacts",
                                                    "max_overlap_ratio", "discharged_mass_kg", "set_mass_kg",
                                                    "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"};
-  const std::vector<std::string> fields_header = [] {
-    auto h = analysis::SlabField::csv_header();
-    h.insert(h.begin(), "window_end_s");
-    h.push_back("zone");
-    return h;
-  }();
+  const std::vector<std::string> fields_header = fields_csv_header();
   if (o.checkpoints.restart.empty()) {
     study.pour();
   } else {
@@ -255,25 +250,10 @@ int run(const Options& o) {
   const std::size_t particles_start = rs.particles_start;
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, phi);
   // the averaged solid fields, their flow zones, and the gas, as CSV, VTK and PNG
-  // one averaged field as maps (PNG), VTK and CSV rows (into `csv`), named by `tag`
+  // one averaged field as maps (PNG), VTK and CSV rows (into `csv`), named by `tag`; the gas beside it
   auto write_field_files = [&](const analysis::SlabField& f, const std::string& tag, const std::string& when,
                                io::CsvWriter& csv) {
-    const analysis::FlowZones zones(f, v_ref);
-    const auto zone_map = zones.map();
-    const auto rows = f.csv_rows();
-    for (std::size_t c = 0; c < f.size(); ++c) {
-      auto row = rows[c];
-      row.insert(row.begin(), solver.time());
-      row.push_back(double(zone_map[c]));
-      csv.row_values(row);
-    }
-    io::FieldMapStyle st;
-    st.title = "solid velocity, " + when;
-    analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", f, st);
-    st.title = "flow zones (v_ref " + io::format_number(v_ref * 1e3, 3) + " mm/s), " + when;
-    analysis::write_zone_map(out + "flow_zones_" + tag + ".png", f, zones, st);
-    st.title = "solid fraction, " + when;
-    analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", f, st);
+    const analysis::FlowZones zones = write_solid_field(out, f, v_ref, solver.time(), tag, when, csv);
     analysis::write_field_vti(out + "solid_fields_" + tag + ".vti", f, &zones);
     if constexpr (gas_on) {
       const auto& gs = solver.gas();

@@ -99,35 +99,13 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (root) std::cout << "rs_slot_ranks: settled at t = " << t0 << " s, bed top " << top << " m, solid fraction " << phi << "\n";
   }
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(phi, 0.1));
-  const std::vector<std::string> fields_header = [] {
-    auto h = analysis::SlabField::csv_header();
-    h.insert(h.begin(), "window_end_s");
-    h.push_back("zone");
-    return h;
-  }();
+  const std::vector<std::string> fields_header = fields_csv_header();
   std::optional<io::CsvWriter> fields_csv;
   if (root) fields_csv.emplace(out + "fields.csv", fields_header);
   int window = 0;
   // one averaged field (rank 0) as maps and CSV rows, named by `tag`
   auto write_field_files = [&](const analysis::SlabField& f, const std::string& tag, const std::string& when,
-                               io::CsvWriter& csv) {
-    const analysis::FlowZones zones(f, v_ref);
-    const auto zone_map = zones.map();
-    const auto rows = f.csv_rows();
-    for (std::size_t c = 0; c < f.size(); ++c) {
-      auto row = rows[c];
-      row.insert(row.begin(), dom.local().time());
-      row.push_back(double(zone_map[c]));
-      csv.row_values(row);
-    }
-    io::FieldMapStyle st;
-    st.title = "solid velocity, " + when;
-    analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", f, st);
-    st.title = "flow zones, " + when;
-    analysis::write_zone_map(out + "flow_zones_" + tag + ".png", f, zones, st);
-    st.title = "solid fraction, " + when;
-    analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", f, st);
-  };
+                               io::CsvWriter& csv) { write_solid_field(out, f, v_ref, dom.local().time(), tag, when, csv); };
   const std::string ranks = ", " + std::to_string(world.size()) + " ranks";
   auto write_fields = [&] {  // the next back-to-back window
     if (!root) return;

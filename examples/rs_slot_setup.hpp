@@ -5,8 +5,11 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
+#include <burden/io/csv.hpp>
 #include <burden/io/draw.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
@@ -85,6 +88,39 @@ void apply_preset(Options& o) {
     require("snapshot-times", t, Range::left_open(0.0, o.discharge_time), "s of discharge");
   std::sort(o.snapshot_times.begin(), o.snapshot_times.end());
   o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
+}
+
+/// fields.csv's columns (and fields_at_<T>s.csv's): the window's end, SlabField's, the flow zone.
+inline std::vector<std::string> fields_csv_header() {
+  auto h = analysis::SlabField::csv_header();
+  h.insert(h.begin(), "window_end_s");
+  h.push_back("zone");
+  return h;
+}
+
+/// One averaged solid field: a CSV row per cell into `csv` (the window's end `t`, the field, its
+/// zone) and the solid velocity, flow-zone and solid-fraction maps <out>*_<tag>.png, titled with
+/// `when`. Returns the zones (rs_slot writes them into its VTK too).
+inline analysis::FlowZones write_solid_field(const std::string& out, const analysis::SlabField& f, double v_ref,
+                                             double t, const std::string& tag, const std::string& when,
+                                             io::CsvWriter& csv) {
+  analysis::FlowZones zones(f, v_ref);
+  const auto zone_map = zones.map();
+  const auto rows = f.csv_rows();
+  for (std::size_t c = 0; c < f.size(); ++c) {
+    auto row = rows[c];
+    row.insert(row.begin(), t);
+    row.push_back(double(zone_map[c]));
+    csv.row_values(row);
+  }
+  io::FieldMapStyle st;
+  st.title = "solid velocity, " + when;
+  analysis::write_velocity_map(out + "solid_velocity_" + tag + ".png", f, st);
+  st.title = "flow zones (v_ref " + io::format_number(v_ref * 1e3, 3) + " mm/s), " + when;
+  analysis::write_zone_map(out + "flow_zones_" + tag + ".png", f, zones, st);
+  st.title = "solid fraction, " + when;
+  analysis::write_solid_fraction_map(out + "solid_fraction_" + tag + ".png", f, st);
+  return zones;
 }
 
 /// The fields and snapshots at chosen discharge times (--snapshot-times; the thesis shows its
