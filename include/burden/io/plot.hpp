@@ -214,23 +214,14 @@ class LinePlot {
     for (std::size_t k = 0; k < series_.size(); ++k) {
       const Series& sr = series_[k];
       const Rgb c = sr.colour.value_or(category(k));
-      bool have_prev = false;
-      double qx = 0, qy = 0;
-      for (std::size_t i = 0; i < sr.x.size(); ++i) {
-        if (!usable(sr.x[i], xs_) || !usable(sr.y[i], ys_)) {
-          have_prev = false;  // a gap breaks the line
-          continue;
-        }
-        const double px = X(sr.x[i]), py = Y(sr.y[i]);
-        if (sr.style != Style::markers && have_prev) draw_line(canvas, qx, qy, px, py, sr.width, c);
-        qx = px;
-        qy = py;
-        have_prev = true;
+      walk(sr, X, Y, [](double, double) {},
+           [&](double qx, double qy, double px, double py) { draw_line(canvas, qx, qy, px, py, sr.width, c); });
+      if (sr.style != Style::line) {
+        const auto marker = [&](double px, double py) {
+          fill_disc_outlined(canvas, px, py, sr.marker_radius, c, darker(c, 0.5), 1.0);
+        };
+        walk(sr, X, Y, marker, [&](double, double, double px, double py) { marker(px, py); });
       }
-      if (sr.style != Style::line)
-        for (std::size_t i = 0; i < sr.x.size(); ++i)
-          if (usable(sr.x[i], xs_) && usable(sr.y[i], ys_))
-            fill_disc_outlined(canvas, X(sr.x[i]), Y(sr.y[i]), sr.marker_radius, c, darker(c, 0.5), 1.0);
     }
 
     Image img(w_, h_);
@@ -267,6 +258,30 @@ class LinePlot {
 
  private:
   static bool usable(double v, Scale sc) noexcept { return std::isfinite(v) && (sc == Scale::linear || v > 0); }
+
+  /// Visits a series' usable points in canvas coordinates, as render() draws them: `start(px, py)`
+  /// for a point that begins a line (the first, one after a gap, every marker-only point) and
+  /// `join(qx, qy, px, py)` for one joined to its predecessor. Unusable points (NaN, or <= 0 on a log
+  /// axis) break the line.
+  template <class FX, class FY, class Start, class Join>
+  void walk(const Series& sr, const FX& X, const FY& Y, Start&& start, Join&& join) const {
+    bool have_prev = false;
+    double qx = 0, qy = 0;
+    for (std::size_t i = 0; i < sr.x.size(); ++i) {
+      if (!usable(sr.x[i], xs_) || !usable(sr.y[i], ys_)) {
+        have_prev = false;
+        continue;
+      }
+      const double px = X(sr.x[i]), py = Y(sr.y[i]);
+      if (sr.style != Style::markers && have_prev)
+        join(qx, qy, px, py);
+      else
+        start(px, py);
+      qx = px;
+      qy = py;
+      have_prev = true;
+    }
+  }
 
   /// Data range of x (or y) over all usable points, or the fixed range.
   std::pair<double, double> range(bool is_x) const {
@@ -315,29 +330,15 @@ class LinePlot {
     for (int k = 0; k < 4; ++k) {
       const auto [x0, y0] = legend_origin(order[k], bw, bh, pw, ph);
       const auto inside = [&](double px, double py) { return px >= x0 && px <= x0 + bw && py >= y0 && py <= y0 + bh; };
-      for (const Series& sr : series_) {
-        bool have_prev = false;
-        double qx = 0, qy = 0;
-        for (std::size_t i = 0; i < sr.x.size(); ++i) {
-          if (!usable(sr.x[i], xs_) || !usable(sr.y[i], ys_)) {
-            have_prev = false;
-            continue;
-          }
-          const double px = X(sr.x[i]), py = Y(sr.y[i]);
-          if (sr.style != Style::markers && have_prev) {
-            const int n = std::max(1, static_cast<int>(std::hypot(px - qx, py - qy) / 2));
-            for (int j = 1; j <= n; ++j) {
-              const double w = double(j) / n;
-              hidden[k] += inside(qx + w * (px - qx), qy + w * (py - qy));
-            }
-          } else {
-            hidden[k] += inside(px, py);
-          }
-          qx = px;
-          qy = py;
-          have_prev = true;
-        }
-      }
+      for (const Series& sr : series_)
+        walk(sr, X, Y, [&](double px, double py) { hidden[k] += inside(px, py); },
+             [&](double qx, double qy, double px, double py) {
+               const int n = std::max(1, static_cast<int>(std::hypot(px - qx, py - qy) / 2));
+               for (int j = 1; j <= n; ++j) {
+                 const double w = double(j) / n;
+                 hidden[k] += inside(qx + w * (px - qx), qy + w * (py - qy));
+               }
+             });
     }
     return order[std::min_element(hidden.begin(), hidden.end()) - hidden.begin()];
   }
