@@ -692,6 +692,7 @@ void chapter6(const std::vector<std::string>& dirs, double band_share, const fs:
         "centre / outer solid fraction at its end, lower half | upper half | HER conv / cond / rad to " << num(tc, 3) << " s |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   std::set<std::string> seen;
+  std::vector<std::string> burdens;  // in the order of their first case
   for (const HeatCase& h : cases) {
     std::vector<double> d(h.t.size()), sc(h.t.size()), sk(h.t.size()), sr(h.t.size());
     for (std::size_t k = 0; k < h.t.size(); ++k) {
@@ -703,12 +704,14 @@ void chapter6(const std::vector<std::string>& dirs, double band_share, const fs:
     }
     centre.add(h.name, h.t, d);
     if (seen.insert(h.burden).second) {  // the first case of each burden
-      // colour by mechanism, markers on the second burden
+      // colour by mechanism, markers on the second burden; the legend names the mechanisms once (6
+      // rows covered the curves in every corner), the title says which burden has the markers
+      burdens.push_back(h.burden);
       const io::Style style = seen.size() == 1 ? io::Style::line : io::Style::line_and_markers;
-      const std::pair<const char*, const std::vector<double>*> mech[] = {{" convection", &sc}, {" conduction", &sk}, {" radiation", &sr}};
+      const std::pair<const char*, const std::vector<double>*> mech[] = {{"convection", &sc}, {"conduction", &sk}, {"radiation", &sr}};
       for (std::size_t k = 0; k < 3; ++k) {
         io::Series ser;
-        ser.name = h.burden + mech[k].first;
+        if (seen.size() == 1) ser.name = mech[k].first;
         // the first sample has no heat yet: no share
         ser.x.assign(h.t.begin() + 1, h.t.end());
         ser.y.assign(mech[k].second->begin() + 1, mech[k].second->end());
@@ -736,6 +739,10 @@ void chapter6(const std::vector<std::string>& dirs, double band_share, const fs:
        << her_shares(her_until(h, tc)) << " |\n";
   }
   centre.write((out / "ch6_centre_minus_outer.png").string());
+  if (burdens.size() == 1)
+    shares.title("HER shares by mechanism (" + burdens[0] + ")");
+  else if (burdens.size() > 1)
+    shares.title("HER shares: " + burdens[0] + " lines, " + burdens[1] + " dots");
   shares.write((out / "ch6_her_shares.png").string());
   md << "\nThe central band: |x - W/2| < " << band_share << " W / 2 (the example's default band: the coal's share of "
         "the burden's volume). Figures: `ch6_centre_minus_outer.png`, `ch6_her_shares.png`.\n\n";
