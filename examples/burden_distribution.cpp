@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
                  "72.3,24.1,20.66 x width / 3 m)")
       ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
+  o.run_options = examples::run_options(app);
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.add_option("--band-width", o.band_width,
                  "central region of the centre/outer curves, m (default: the coal's share of the burden volume x width)");
   CLI11_PARSE(app, argc, argv);
+  o.run_options = examples::run_options(app);
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);

@@ -93,6 +93,7 @@ struct Options {
   std::string out;
   double progress_seconds = 5;
   examples::CheckpointOptions checkpoints;
+  examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
 };
 
 /// The options every heat example shares; the caller adds its own and the rates' help.
@@ -166,7 +167,7 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--out", o.out, "output folder (one per run)")->capture_default_str();
   app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
   examples::add_checkpoint_options(app, o.checkpoints,
-                 "go on from a checkpoint of this program, with the same options (the scene's shape is checked). It "
+                 "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with). It "
                  "holds the settled bed(s), the finished cases' results and the running case (study, curves, energy "
                  "books, averaging window, VTK series; its history.csv is cut back to the checkpoint): the curves, "
                  "tables and figures come out as from an uninterrupted run (run times aside). On SIGINT or SIGTERM "
@@ -543,12 +544,14 @@ class Checkpoints {
     if (!o.checkpoints.restart.empty()) {
       from_.emplace(o.checkpoints.restart);
       from_->require_composition(composition_);
+      examples::check_run_options(*from_, o.run_options, program);
       auto in = from_->section("app:cases");
       const auto n = in.read<std::uint64_t>();
       for (std::uint64_t k = 0; k < n; ++k) finished.push_back(load_case(in));
       in.finish();
       loaded_ = finished.size();
     }
+    add("options", [options = o.run_options](io::CheckpointWriter& w) { examples::save_run_options(w, options); });
     add("cases", [this](io::CheckpointWriter& w) {
       auto& out = w.section("app:cases");
       out.put(static_cast<std::uint64_t>(finished.size()));

@@ -74,6 +74,7 @@ int run(const Options& o) {
     study.pour();
   } else {
     io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
+      examples::check_run_options(r, o.run_options, "rs_slot");
       auto in = r.section("app:rs_slot");
       std::vector<std::pair<std::uint64_t, int>> bands;
       in.get(rs, bands);
@@ -123,6 +124,7 @@ int run(const Options& o) {
     rs.history_bytes = history.bytes();
     rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
     const std::size_t bytes = io::save_checkpoint(checkpoint_path, study, [&](io::CheckpointWriter& w) {
+      examples::save_run_options(w, o.run_options);
       auto& s = w.section("app:rs_slot");
       std::vector<std::pair<std::uint64_t, int>> bands(band.begin(), band.end());
       std::sort(bands.begin(), bands.end());
@@ -371,11 +373,12 @@ int main(int argc, char** argv) {
   CLI::App app{"rs_slot: gas-solid flow in the COREX reduction-shaft slot model (thesis ch. 4)"};
   add_options(app, o);
   examples::add_checkpoint_options(app, o.checkpoints,
-                 "go on from a checkpoint of this program, with the same options (the scene's shape is checked): the "
+                 "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with): the "
                  "solver, gas, screws, charger, the height bands, the averaging window, the VTK series and history.csv "
                  "and fields.csv (cut back to the checkpoint) all continue as if the run had not stopped; on SIGINT or "
                  "SIGTERM the run writes a checkpoint and stops");
   CLI11_PARSE(app, argc, argv);
+  o.run_options = examples::run_options(app);
   try {
     apply_preset(o);
     return o.gas == "on" ? run<SlotGas>(o) : run<SlotDem>(o);

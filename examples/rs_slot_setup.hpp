@@ -55,6 +55,7 @@ struct Options {
   std::string out = "rs_slot_out";
   double progress_seconds = 5;
   ::examples::CheckpointOptions checkpoints;
+  ::examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
 };
 
 void apply_preset(Options& o) {
