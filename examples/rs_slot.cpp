@@ -12,10 +12,12 @@
 #include <burden/analysis/bed.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/residence.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
+#include <burden/io/plot.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/progress.hpp>
 #include <burden/io/snapshot.hpp>
@@ -62,6 +64,7 @@ int run(const Options& o) {
     std::uint64_t particles_start = 0, discharge_from = 0, history_bytes = 0, fields_bytes = 0;
   } rs;
   std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
+  analysis::ResidenceTime residence;            // from the discharge's start: charged -> discharged
   io::VtkSeries series(out + "particles.pvd");
   io::VtkSeries gas_series(out + "gas.pvd");
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
@@ -83,6 +86,15 @@ int run(const Options& o) {
       field.load(in);
       in.finish();
       band.insert(bands.begin(), bands.end());
+      if (r.has("app:rs_slot:residence")) {
+        auto rt = r.section("app:rs_slot:residence");
+        residence.load(rt);
+        rt.finish();
+      } else if (rs.phase == 1) {  // a checkpoint of a build before the residence times
+        residence.enter_all(solver.particles(), solver.time());
+        std::cout << "rs_slot: the checkpoint holds no residence times: they count from its time, its bed as the "
+                     "initial fill\n";
+      }
       if (r.has("app:rs_slot:times")) {
         auto ct = r.section("app:rs_slot:times");
         chosen.load(ct);
@@ -132,6 +144,7 @@ int run(const Options& o) {
       series.save(s);
       gas_series.save(s);
       field.save(s);
+      residence.save(w.section("app:rs_slot:residence"));
       if (!chosen.empty()) {
         auto& ct = w.section("app:rs_slot:times");
         chosen.save(ct);
@@ -246,6 +259,7 @@ int run(const Options& o) {
     rs.next_snapshot = rs.t0 + o.snapshot_every;
     rs.next_window = rs.t0 + o.average_window;
     rs.discharge_from = solver.step_count();
+    residence.enter_all(solver.particles(), rs.t0);  // the settled bed: the initial fill
     open_fields_csv();
   }
   const double t0 = rs.t0;
@@ -301,10 +315,12 @@ int run(const Options& o) {
   const std::uint64_t sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
   const std::uint64_t end = rs.discharge_from + discharge_steps;
   while (solver.step_count() < end) {
-    study.discharge_step([&](std::uint64_t id, const scenes::Removed& rm) {
+    const auto removed = study.discharge_step([&](std::uint64_t id, const scenes::Removed& rm) {
       band[id] = -2;  // charged again on top: its own colour
       band.erase(rm.id);
+      residence.enter(id, solver.time());
     });
+    residence.leave_all(removed, solver.time());
     progress.update(io::sample(solver));
     if (solver.step_count() % sample_every == 0) {
       record("discharge", study.screws().discharged_mass(), o.rate * (solver.time() - t0));
@@ -325,6 +341,36 @@ int run(const Options& o) {
   }
   // a time at the very end (the step count rounds the discharge time down by up to one step)
   while (const auto k = chosen.due(o.discharge_time, o.dt)) write_chosen(*k);
+
+  // residence times: every stay that ended in the screws, as CSV and a histogram by cohort
+  double bed_mass = 0;
+  for (double m : solver.particles().mass) bed_mass += m;
+  const double turnover = bed_mass / o.rate;  // a plug flow's residence time, s
+  {
+    io::CsvWriter csv(out + "residence.csv", {"id", "entered_s", "left_s", "residence_s", "initial_fill"});
+    for (const auto& r : residence.records()) csv.row(r.id, r.entered, r.left, r.time(), r.initial ? 1 : 0);
+  }
+  if (residence.completed() > 0) {
+    const double hi = std::max(residence.stats().max, 1e-3);
+    io::LinePlot plot(760, 460);
+    plot.title("residence times (plug flow: " + io::format_number(turnover, 3) + " s)")
+        .x_label("time in the bed (s)")
+        .y_label("spheres per bin");
+    const std::pair<analysis::Cohort, const char*> cohorts[] = {
+        {analysis::Cohort::charged, "charged during the run"},
+        {analysis::Cohort::initial, "settled bed (from the start)"}};
+    for (const auto& [cohort, name] : cohorts) {
+      const analysis::Histogram h = residence.histogram(30, cohort, 0.0, hi);
+      if (h.total() == 0) continue;
+      std::vector<double> x, y;
+      for (std::size_t k = 0; k < h.bins(); ++k) {
+        x.push_back(h.centre(k));
+        y.push_back(static_cast<double>(h.counts[k]));
+      }
+      plot.add(name, x, y, io::Style::line_and_markers);
+    }
+    plot.write(out + "residence_times.png");
+  }
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock0).count();
   {  // the CI checker's summary (examples/check_example_outputs.cpp)
@@ -348,6 +394,19 @@ int run(const Options& o) {
             << "  discharge: set " << o.rate << " kg/s, measured " << measured_rate << " kg/s ("
             << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass() << " kg in "
             << solver.time() - t0 << " s)\n";
+  {
+    const auto line = [](const analysis::ResidenceTime::Stats& s) {
+      return std::to_string(s.count) + (s.count ? ", mean " + io::format_number(s.mean, 4) + " s, 10/50/90 % " +
+                                                      io::format_number(s.p10, 4) + " / " + io::format_number(s.p50, 4) +
+                                                      " / " + io::format_number(s.p90, 4) + " s"
+                                                : std::string());
+    };
+    std::cout << "  residence (residence.csv): charged during the discharge and discharged again "
+              << line(residence.stats(analysis::Cohort::charged)) << "; the settled bed's spheres discharged "
+              << line(residence.stats(analysis::Cohort::initial)) << " (timed from the discharge's start); "
+              << residence.in_bed() << " still in the bed; plug flow " << io::format_number(turnover, 4)
+              << " s (bed mass / rate)\n";
+  }
   if constexpr (gas_on) {
     const auto& c = solver.coupling();
     std::cout << "  gas: inlets " << o.inlet_velocity << " m/s, " << c.exchanges() << " gas steps, "
@@ -357,7 +416,8 @@ int run(const Options& o) {
               << "\n";
   }
   std::cout << "  output: " << o.out
-            << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, summary.csv; "
+            << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, residence.csv, "
+               "residence_times.png, summary.csv; "
                "*_at_<T>s.* at the --snapshot-times)\n";
   // the accuracy study's estimate for these settings (analysis/accuracy.hpp, docs/accuracy.md)
   std::cout << analysis::accuracy_summary("slot", {"velocity_field", "discharged_mass"},

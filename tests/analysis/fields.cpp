@@ -9,6 +9,7 @@
 #include <burden/analysis/residence.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/core/particles.hpp>
+#include <burden/io/checkpoint.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/io/png.hpp>
 #include <burden/io/vtk_grid.hpp>
@@ -645,6 +646,47 @@ TEST_CASE("ResidenceTime: synthetic charge and discharge events", "[analysis][re
   CHECK(std::isnan(rt.stats().mean));
   CHECK(std::isnan(rt.mean_age(1.0)));
   CHECK(std::isnan(rt.quantile(0.5)));
+}
+
+TEST_CASE("ResidenceTime: a checkpoint holds the bed and the records, in a fixed order", "[analysis][residence]") {
+  // the same events in two insertion orders give the same bytes; a loaded copy goes on as the original
+  analysis::ResidenceTime a, b;
+  for (std::uint64_t id = 0; id < 50; ++id) a.enter(id, 0.0, true);
+  for (std::uint64_t id = 50; id-- > 0;) b.enter(id, 0.0, true);
+  for (analysis::ResidenceTime* r : {&a, &b}) {
+    for (std::uint64_t id = 0; id < 20; id += 3) r->leave(id, 1.0 + 0.1 * double(id));
+    r->enter(100, 2.5);
+    r->enter(101, 2.75);
+    r->leave(100, 4.0);
+    r->leave(999, 4.0);  // unknown
+  }
+  io::SectionOut oa, ob;
+  a.save(oa);
+  b.save(ob);
+  CHECK(oa.bytes() == ob.bytes());
+  analysis::ResidenceTime c;
+  c.enter(7, 0.0);  // replaced by the load
+  io::SectionIn in("mem", "residence", oa.bytes().data(), oa.bytes().size());
+  c.load(in);
+  CHECK_NOTHROW(in.finish());
+  CHECK(c.in_bed() == a.in_bed());
+  CHECK(c.completed() == a.completed());
+  CHECK(c.unknown() == 1);
+  CHECK(c.in_bed(101));
+  CHECK_FALSE(c.in_bed(0));
+  for (analysis::ResidenceTime* r : {&a, &c}) {
+    r->leave(101, 6.0);
+    r->leave(40, 6.5);
+  }
+  CHECK(c.times() == a.times());
+  CHECK(c.times(analysis::Cohort::charged) == std::vector<double>{1.5, 3.25});
+  CHECK(c.stats().p90 == a.stats().p90);
+  CHECK(c.mean_age(10.0) == Approx(a.mean_age(10.0)).epsilon(1e-15));
+  CHECK(c.records().back().id == 40);
+  CHECK(c.records().back().initial);
+  io::SectionIn cut("mem", "residence", oa.bytes().data(), oa.bytes().size() / 2);
+  analysis::ResidenceTime d;
+  CHECK_THROWS_WITH(d.load(cut), Catch::Contains("section 'residence'") && Catch::Contains("truncated"));
 }
 
 TEST_CASE("ResidenceTime: a bed turned over many times recovers its distribution", "[analysis][residence]") {

@@ -15,6 +15,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -185,6 +186,47 @@ class ResidenceTime {
       if (!(hi > lo)) hi = lo + 1.0;
     }
     return analysis::histogram(t, bins, lo, hi);
+  }
+
+  /// Checkpoints (io/checkpoint.hpp): the particles in the bed sorted by id (the file does not
+  /// depend on the hash map's order), the completed records in the order they left, the count of
+  /// unknown ids; field by field, so no padding byte is written.
+  template <class Out>
+  void save(Out& out) const {
+    std::vector<std::pair<std::uint64_t, Entry>> in(in_.begin(), in_.end());
+    std::sort(in.begin(), in.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<std::uint64_t> in_id, done_id;
+    std::vector<double> in_t, entered, left;
+    std::vector<std::uint8_t> in_initial, done_initial;
+    for (const auto& [id, e] : in) {
+      in_id.push_back(id);
+      in_t.push_back(e.t);
+      in_initial.push_back(e.initial);
+    }
+    for (const Record& r : done_) {
+      done_id.push_back(r.id);
+      entered.push_back(r.entered);
+      left.push_back(r.left);
+      done_initial.push_back(r.initial);
+    }
+    out.put(in_id, in_t, in_initial, done_id, entered, left, done_initial, static_cast<std::uint64_t>(unknown_));
+  }
+  template <class In>
+  void load(In& in) {
+    std::vector<std::uint64_t> in_id, done_id;
+    std::vector<double> in_t, entered, left;
+    std::vector<std::uint8_t> in_initial, done_initial;
+    std::uint64_t unknown = 0;
+    in.get(in_id, in_t, in_initial, done_id, entered, left, done_initial, unknown);
+    if (in_t.size() != in_id.size() || in_initial.size() != in_id.size() || entered.size() != done_id.size() ||
+        left.size() != done_id.size() || done_initial.size() != done_id.size())
+      in.fail("the residence records' arrays differ in length");
+    reset();
+    in_.reserve(in_id.size());
+    for (std::size_t k = 0; k < in_id.size(); ++k) in_.emplace(in_id[k], Entry{in_t[k], in_initial[k] != 0});
+    done_.reserve(done_id.size());
+    for (std::size_t k = 0; k < done_id.size(); ++k) done_.push_back({done_id[k], entered[k], left[k], done_initial[k] != 0});
+    unknown_ = static_cast<std::size_t>(unknown);
   }
 
   /// Mean time so far in the bed of the particles still in it, at time `now`, s (NaN for none).
