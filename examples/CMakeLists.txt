@@ -94,6 +94,19 @@ if(BURDEN_BUILD_TESTS)
   set_tests_properties("example: thesis_comparison on the tiny outputs" PROPERTIES LABELS "example;slow" TIMEOUT 120
                        FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution")
 
+  # The thesis presets are too long for CI; their scenes are built and poured here (a second each,
+  # a dozen steps): the ch. 6 central-coal pour once did not fit its domain, found only by a long run.
+  foreach(name rs_slot discharge_rate burden_distribution)
+    set(_short --settle-time 0 --end-time 0.001)
+    if(name STREQUAL "rs_slot")
+      set(_short --settle-time 0 --discharge-time 0.001)
+    endif()
+    add_test(NAME "example: ${name} thesis preset pours"
+             COMMAND ${name} --preset thesis ${_short} --threads 1 --progress-seconds 1000
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/example_tests/${name}_thesis_pour)
+    set_tests_properties("example: ${name} thesis preset pours" PROPERTIES LABELS "example" TIMEOUT 120)
+  endforeach()
+
   # Restarts: each example with checkpoints every 2000 steps, then again from its last one; every
   # output file must come out the same (run_restart_test.cmake).
   foreach(name rs_slot discharge_rate burden_distribution)

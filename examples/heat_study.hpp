@@ -255,8 +255,12 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   g.screw_length = o.screw;
   g.opening_width = o.opening;
   g.trough_depth = o.trough;
-  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height
-  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, 2.4 * bed_height(o) + 0.5 - o.height);
+  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height; the thesis's
+  // 18,500 spheres with the coal in a central band need more (2.4 bed heights held 18,026 of them:
+  // the band's random fill falls short of 0.3 near its edges). The reduced presets keep 2.4, so
+  // their beds, and the numbers documented from them, stay as they were.
+  const double cloud = o.preset == "thesis" ? 2.8 : 2.4;
+  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, cloud * bed_height(o) + 0.5 - o.height);
   g.wall_material = 2;
   ss.species = {{o.ore, o.ore_diameter, 0}, {o.coal, o.coal_diameter, 1}};
   ss.dt = o.dt;
