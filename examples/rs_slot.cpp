@@ -12,12 +12,10 @@
 #include <burden/analysis/bed.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
-#include <burden/analysis/residence.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
-#include <burden/io/plot.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/progress.hpp>
 #include <burden/io/snapshot.hpp>
@@ -345,32 +343,7 @@ int run(const Options& o) {
   // residence times: every stay that ended in the screws, as CSV and a histogram by cohort
   double bed_mass = 0;
   for (double m : solver.particles().mass) bed_mass += m;
-  const double turnover = bed_mass / o.rate;  // a plug flow's residence time, s
-  {
-    io::CsvWriter csv(out + "residence.csv", {"id", "entered_s", "left_s", "residence_s", "initial_fill"});
-    for (const auto& r : residence.records()) csv.row(r.id, r.entered, r.left, r.time(), r.initial ? 1 : 0);
-  }
-  if (residence.completed() > 0) {
-    const double hi = std::max(residence.stats().max, 1e-3);
-    io::LinePlot plot(760, 460);
-    plot.title("residence times (plug flow: " + io::format_number(turnover, 3) + " s)")
-        .x_label("time in the bed (s)")
-        .y_label("spheres per bin");
-    const std::pair<analysis::Cohort, const char*> cohorts[] = {
-        {analysis::Cohort::charged, "charged during the run"},
-        {analysis::Cohort::initial, "settled bed (from the start)"}};
-    for (const auto& [cohort, name] : cohorts) {
-      const analysis::Histogram h = residence.histogram(30, cohort, 0.0, hi);
-      if (h.total() == 0) continue;
-      std::vector<double> x, y;
-      for (std::size_t k = 0; k < h.bins(); ++k) {
-        x.push_back(h.centre(k));
-        y.push_back(static_cast<double>(h.counts[k]));
-      }
-      plot.add(name, x, y, io::Style::line_and_markers);
-    }
-    plot.write(out + "residence_times.png");
-  }
+  const std::string residence_line = write_residence(out, residence, bed_mass / o.rate);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_clock0).count();
   {  // the CI checker's summary (examples/check_example_outputs.cpp)
@@ -394,19 +367,7 @@ int run(const Options& o) {
             << "  discharge: set " << o.rate << " kg/s, measured " << measured_rate << " kg/s ("
             << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass() << " kg in "
             << solver.time() - t0 << " s)\n";
-  {
-    const auto line = [](const analysis::ResidenceTime::Stats& s) {
-      return std::to_string(s.count) + (s.count ? ", mean " + io::format_number(s.mean, 4) + " s, 10/50/90 % " +
-                                                      io::format_number(s.p10, 4) + " / " + io::format_number(s.p50, 4) +
-                                                      " / " + io::format_number(s.p90, 4) + " s"
-                                                : std::string());
-    };
-    std::cout << "  residence (residence.csv): charged during the discharge and discharged again "
-              << line(residence.stats(analysis::Cohort::charged)) << "; the settled bed's spheres discharged "
-              << line(residence.stats(analysis::Cohort::initial)) << " (timed from the discharge's start); "
-              << residence.in_bed() << " still in the bed; plug flow " << io::format_number(turnover, 4)
-              << " s (bed mass / rate)\n";
-  }
+  std::cout << "  " << residence_line << "\n";
   if constexpr (gas_on) {
     const auto& c = solver.coupling();
     std::cout << "  gas: inlets " << o.inlet_velocity << " m/s, " << c.exchanges() << " gas steps, "

@@ -89,6 +89,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   }
   // the solid fields of rank 0's gathered store, averaged over windows, as rs_slot writes them
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  analysis::ResidenceTime residence;  // rank 0: the screws' and the charger's records are every rank's
   double phi = 0;
   {
     const auto all = dom.gather_store();
@@ -96,6 +97,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     for (std::size_t i = 0; i < all.size(); ++i) top = std::max(top, all.x[i].y);
     const analysis::Region core{{0.25 * g.width, 0.15 * top, 0}, {0.75 * g.width, 0.75 * top, g.depth}};
     if (root) phi = analysis::solid_fraction(all, dom.local().settings().box, core, o.diameter / 20);
+    if (root) residence.enter_all(all, t0);  // the settled bed: the initial fill
     if (root) std::cout << "rs_slot_ranks: settled at t = " << t0 << " s, bed top " << top << " m, solid fraction " << phi << "\n";
   }
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(phi, 0.1));
@@ -133,8 +135,11 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const auto steps = static_cast<std::uint64_t>(o.discharge_time / o.dt);
   double next_window = t0 + o.average_window, next_snapshot = t0 + o.snapshot_every;
   for (std::uint64_t k = 1; k <= steps; ++k) {
-    study.discharge_step([](std::uint64_t, const scenes::Removed&) {});
+    const auto removed = study.discharge_step([&](std::uint64_t id, const scenes::Removed&) {
+      if (root) residence.enter(id, dom.local().time());
+    });
     const double t = dom.local().time();
+    if (root) residence.leave_all(removed, t);
     if (k % sample_every == 0) {
       const auto all = dom.gather_store();  // collective
       if (root) {
@@ -162,8 +167,12 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const double comm_s = world.max(dom.comm().comm_seconds());
   const auto end_store = dom.gather_store();
   if (root) {
-    double m_max = 0;
-    for (double m : end_store.mass) m_max = std::max(m_max, m);
+    double m_max = 0, bed_mass = 0;
+    for (double m : end_store.mass) {
+      m_max = std::max(m_max, m);
+      bed_mass += m;
+    }
+    const std::string residence_line = write_residence(out, residence, bed_mass / o.rate);
     // the CI checker's summary (examples/check_example_outputs.cpp), as rs_slot writes it
     io::CsvWriter summary(out + "summary.csv", {"case", "set_rate_kg_s", "discharge_s", "discharged_kg",
                                                 "discharged_count", "max_particle_kg", "particles_start",
@@ -181,8 +190,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << "  discharge: set " << o.rate << " kg/s, measured " << study.screws().discharged_mass() / std::max(dt_dis, 1e-12)
               << " kg/s (" << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass()
               << " kg in " << dt_dis << " s)\n"
+              << "  " << residence_line << "\n"
               << "  output: " << o.out << "/ (particles.pvd with a piece per rank, gas.pvd, totals.csv, fields.csv, "
-              << "solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
+              << "residence.csv, residence_times.png, solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
   }
   return 0;
 }

@@ -7,10 +7,12 @@
 
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/residence.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/draw.hpp>
+#include <burden/io/plot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 
@@ -175,6 +177,49 @@ class ChosenTimes {
   std::vector<std::uint8_t> written_;
   std::vector<analysis::SlabField> fields_;
 };
+
+/// The residence times at the end of a run: residence.csv (every stay that ended in the screws)
+/// and residence_times.png (a histogram per cohort); returns the summary line. `turnover`: the
+/// bed's mass over the set rate, a plug flow's residence time, s.
+inline std::string write_residence(const std::string& out, const analysis::ResidenceTime& residence,
+                                   double turnover) {
+  {
+    io::CsvWriter csv(out + "residence.csv", {"id", "entered_s", "left_s", "residence_s", "initial_fill"});
+    for (const auto& r : residence.records()) csv.row(r.id, r.entered, r.left, r.time(), r.initial ? 1 : 0);
+  }
+  if (residence.completed() > 0) {
+    const double hi = std::max(residence.stats().max, 1e-3);
+    io::LinePlot plot(760, 460);
+    plot.title("residence times (plug flow: " + io::format_number(turnover, 3) + " s)")
+        .x_label("time in the bed (s)")
+        .y_label("spheres per bin");
+    const std::pair<analysis::Cohort, const char*> cohorts[] = {
+        {analysis::Cohort::charged, "charged during the run"},
+        {analysis::Cohort::initial, "settled bed (from the start)"}};
+    for (const auto& [cohort, name] : cohorts) {
+      const analysis::Histogram h = residence.histogram(30, cohort, 0.0, hi);
+      if (h.total() == 0) continue;
+      std::vector<double> x, y;
+      for (std::size_t k = 0; k < h.bins(); ++k) {
+        x.push_back(h.centre(k));
+        y.push_back(static_cast<double>(h.counts[k]));
+      }
+      plot.add(name, x, y, io::Style::line_and_markers);
+    }
+    plot.write(out + "residence_times.png");
+  }
+  const auto line = [](const analysis::ResidenceTime::Stats& s) {
+    return std::to_string(s.count) + (s.count ? ", mean " + io::format_number(s.mean, 4) + " s, 10/50/90 % " +
+                                                    io::format_number(s.p10, 4) + " / " + io::format_number(s.p50, 4) +
+                                                    " / " + io::format_number(s.p90, 4) + " s"
+                                              : std::string());
+  };
+  return "residence (residence.csv): charged during the discharge and discharged again " +
+         line(residence.stats(analysis::Cohort::charged)) + "; the settled bed's spheres discharged " +
+         line(residence.stats(analysis::Cohort::initial)) + " (timed from the discharge's start); " +
+         std::to_string(residence.in_bed()) + " still in the bed; plug flow " + io::format_number(turnover, 4) +
+         " s (bed mass / rate)";
+}
 
 /// The slot study's settings the options give (the inlets closed: opened after settling).
 inline scenes::SlotStudySettings study_settings(const Options& o) {
