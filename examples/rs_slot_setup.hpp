@@ -190,12 +190,13 @@ inline std::string write_residence(const std::string& out, const analysis::Resid
   if (residence.completed() > 0) {
     const double hi = std::max(residence.stats().max, 1e-3);
     io::LinePlot plot(760, 460);
-    plot.title("residence times (plug flow: " + io::format_number(turnover, 3) + " s)")
+    plot.title("residence times (plug flow " + io::format_number(turnover, 3) + " s)")
         .x_label("time in the bed (s)")
         .y_label("spheres per bin");
+    std::size_t tallest = 1;
     const std::pair<analysis::Cohort, const char*> cohorts[] = {
         {analysis::Cohort::charged, "charged during the run"},
-        {analysis::Cohort::initial, "settled bed (from the start)"}};
+        {analysis::Cohort::initial, "settled bed, timed from the start"}};
     for (const auto& [cohort, name] : cohorts) {
       const analysis::Histogram h = residence.histogram(30, cohort, 0.0, hi);
       if (h.total() == 0) continue;
@@ -203,9 +204,11 @@ inline std::string write_residence(const std::string& out, const analysis::Resid
       for (std::size_t k = 0; k < h.bins(); ++k) {
         x.push_back(h.centre(k));
         y.push_back(static_cast<double>(h.counts[k]));
+        tallest = std::max(tallest, h.counts[k]);
       }
       plot.add(name, x, y, io::Style::line_and_markers);
     }
+    plot.y_range(0, 1.3 * static_cast<double>(tallest));  // from zero, and room for the legend
     plot.write(out + "residence_times.png");
   }
   const auto line = [](const analysis::ResidenceTime::Stats& s) {
