@@ -255,12 +255,10 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   g.screw_length = o.screw;
   g.opening_width = o.opening;
   g.trough_depth = o.trough;
-  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height; the thesis's
-  // 18,500 spheres with the coal in a central band need more: that pour's cloud stands 22 % higher
-  // than the uniform one's (8.49 m against 6.94 m), and 2.4 bed heights held 18,026 of them. The
-  // reduced presets keep 2.4, so their beds, and the numbers documented from them, stay as they were.
-  const double cloud = o.preset == "thesis" ? 2.8 : 2.4;
-  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, cloud * bed_height(o) + 0.5 - o.height);
+  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height, and the
+  // central-coal pour's stands 22 % higher (thesis preset: 8.49 m against 6.94 m, 2.6 bed heights):
+  // room for 2.8 bed heights (2.4 held 18,026 of the thesis's 18,500 spheres in a central band)
+  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, 2.8 * bed_height(o) + 0.5 - o.height);
   g.wall_material = 2;
   ss.species = {{o.ore, o.ore_diameter, 0}, {o.coal, o.coal_diameter, 1}};
   ss.dt = o.dt;
