@@ -38,7 +38,6 @@
 #include <iostream>
 #include <map>
 #include <numeric>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -691,7 +690,6 @@ void chapter6(const std::vector<std::string>& dirs, double band_share, const fs:
      << "| case | burden | rate (kg/s) | T at " << num(tc, 3) << " s (C) | centre - outer T then (K) | "
         "centre / outer solid fraction at its end, lower half | upper half | HER conv / cond / rad to " << num(tc, 3) << " s |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  std::set<std::string> seen;
   std::vector<std::string> burdens;  // in the order of their first case
   for (const HeatCase& h : cases) {
     std::vector<double> d(h.t.size()), sc(h.t.size()), sk(h.t.size()), sr(h.t.size());
@@ -703,15 +701,15 @@ void chapter6(const std::vector<std::string>& dirs, double band_share, const fs:
       sr[k] = s > 0 ? h.rad[k] / s : nan;
     }
     centre.add(h.name, h.t, d);
-    if (seen.insert(h.burden).second) {  // the first case of each burden
+    if (std::find(burdens.begin(), burdens.end(), h.burden) == burdens.end()) {  // the first case of each burden
       // colour by mechanism, markers on the second burden; the legend names the mechanisms once (6
       // rows covered the curves in every corner), the title says which burden has the markers
       burdens.push_back(h.burden);
-      const io::Style style = seen.size() == 1 ? io::Style::line : io::Style::line_and_markers;
+      const io::Style style = burdens.size() == 1 ? io::Style::line : io::Style::line_and_markers;
       const std::pair<const char*, const std::vector<double>*> mech[] = {{"convection", &sc}, {"conduction", &sk}, {"radiation", &sr}};
       for (std::size_t k = 0; k < 3; ++k) {
         io::Series ser;
-        if (seen.size() == 1) ser.name = mech[k].first;
+        if (burdens.size() == 1) ser.name = mech[k].first;
         // the first sample has no heat yet: no share
         ser.x.assign(h.t.begin() + 1, h.t.end());
         ser.y.assign(mech[k].second->begin() + 1, mech[k].second->end());
