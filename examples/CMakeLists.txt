@@ -119,4 +119,19 @@ if(BURDEN_BUILD_TESTS)
                      "-DARGS=${_args}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
     set_tests_properties("example: ${name} tiny restart" PROPERTIES LABELS "example;slow" TIMEOUT 300)
   endforeach()
+  # rs_slot_ranks on 2 ranks, then from its checkpoint again on 2 and on 1: the same to round-off, not
+  # bit for bit (docs/scaling.md), but for the load imbalance (the balancer's turns follow the
+  # list rebuilds, which a restart moves)
+  if(TARGET rs_slot_ranks)
+    string(REPLACE ";" "|" _launch1 "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};1;${MPIEXEC_PREFLAGS}")
+    add_test(NAME "example: rs_slot_ranks tiny restart on 2 and 1 ranks"
+             COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_launch}" "-DLAUNCH_OTHER=${_launch1}" -DEXE=$<TARGET_FILE:rs_slot_ranks>
+                     "-DCLOSE=$<TARGET_FILE:check_example_outputs>|1e-9|imbalance"
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_ranks_restart
+                     "-DARGS=--preset|tiny|--threads|1|--progress-seconds|30|--checkpoint-every|2000steps"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
+    set_tests_properties("example: rs_slot_ranks tiny restart on 2 and 1 ranks" PROPERTIES LABELS "example;slow;mpi"
+      TIMEOUT 300 PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+  endif()
 endif()

@@ -3,7 +3,7 @@
 // each example with --preset tiny, then this). Exit status 0 when every check passes.
 //
 //   check_example_outputs DIR [--csv FILE COL,COL,...] [--png GLOB] [--vtk GLOB] [--pvd FILE]
-//                             [--summary FILE] [--energy]
+//                             [--summary FILE] [--energy] [--close-to REF REL [--except COL,...]]
 //
 // --csv      FILE exists, has a header naming every COL and at least one row, and each of those
 //            columns holds a finite number in every row (no nan, no inf, no text);
@@ -21,9 +21,15 @@
 //              same for ore_start / ore_end where present;
 // --energy   (with --summary) |energy_residual_J| <= 1e-6 x (|gas_in_J - gas_out_J| + |radiation_in_J|):
 //            the energy ledger of the heat examples closes (it does to round-off).
+// --close-to every file under folder REF (but checkpoint.bin and summary.*) is under DIR too; each
+//            CSV file of REF has DIR's shape and agrees cell by cell, numbers to REL relative
+//            (|a - b| <= REL max(|a|, |b|, the column's largest |value|)), text exactly; each .pvd
+//            is byte for byte the same; --except names columns left out (how the run went, not
+//            what it found: a load imbalance). For runs that agree to round-off, not bit for bit (a restart on MPI ranks).
 // SI units throughout (kg, s, J).
 #include <burden/io/csv.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -197,12 +203,92 @@ void check_summary(const fs::path& dir, const std::string& file, bool energy) {
   }
 }
 
+bool number_cell(const std::string& s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+/// Two numbers within `rel` of the larger or of the column's largest magnitude `scale` (a value
+/// near zero in a column of large ones differs by the column's round-off), or two equal texts.
+bool cells_agree(const std::string& a, const std::string& b, double rel, double scale) {
+  if (a == b) return true;
+  double x, y;
+  if (!number_cell(a, x) || !number_cell(b, y)) return false;
+  if (std::isnan(x) && std::isnan(y)) return true;
+  return std::abs(x - y) <= rel * std::max({std::abs(x), std::abs(y), scale});
+}
+
+std::string format_g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+void check_close_to(const fs::path& dir, const fs::path& ref, double rel, const std::vector<std::string>& except) {
+  if (!fs::is_directory(ref)) return report(false, "--close-to: no folder '" + ref.string() + "'");
+  std::size_t files = 0, missing = 0, csvs = 0, pvds = 0;
+  for (const auto& e : fs::recursive_directory_iterator(ref)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path relp = fs::relative(e.path(), ref);
+    const std::string name = relp.filename().string();
+    if (name == "checkpoint.bin" || name.rfind("summary.", 0) == 0) continue;
+    ++files;
+    const fs::path mine = dir / relp;
+    if (!fs::exists(mine)) {
+      ++missing;
+      report(false, relp.string() + ": in " + ref.string() + " but not here");
+      continue;
+    }
+    if (relp.extension() == ".pvd") {
+      ++pvds;
+      if (read_file(e.path()) != read_file(mine)) report(false, relp.string() + ": differs from " + ref.string() + "'s");
+    } else if (relp.extension() == ".csv") {
+      ++csvs;
+      burden::io::CsvTable a, b;
+      if (!read_table(e.path(), a) || !read_table(mine, b)) {
+        report(false, relp.string() + ": cannot read");
+        continue;
+      }
+      if (a.header != b.header || a.rows.size() != b.rows.size()) {
+        report(false, relp.string() + ": " + std::to_string(b.rows.size()) + " rows here, " +
+                          std::to_string(a.rows.size()) + " in " + ref.string() + " (or another header)");
+        continue;
+      }
+      std::vector<double> scale(a.header.size(), 0.0);  // each column's largest finite magnitude
+      for (const auto* t : {&a, &b})
+        for (const auto& row : t->rows)
+          for (std::size_t c = 0; c < std::min(row.size(), scale.size()); ++c) {
+            double v;
+            if (number_cell(row[c], v) && std::isfinite(v)) scale[c] = std::max(scale[c], std::abs(v));
+          }
+      std::size_t bad = 0;
+      std::string first;
+      for (std::size_t r = 0; r < a.rows.size(); ++r) {
+        const auto& ra = a.rows[r];
+        const auto& rb = b.rows[r];
+        for (std::size_t c = 0; c < std::max(ra.size(), rb.size()); ++c) {
+          const std::string va = c < ra.size() ? ra[c] : "(missing)", vb = c < rb.size() ? rb[c] : "(missing)";
+          if (c < a.header.size() && std::find(except.begin(), except.end(), a.header[c]) != except.end()) continue;
+          if (cells_agree(va, vb, rel, c < scale.size() ? scale[c] : 0.0)) continue;
+          if (!bad++) first = "row " + std::to_string(r + 1) + ", column " + std::to_string(c + 1) + ": " + vb + " here, " + va;
+        }
+      }
+      if (bad) report(false, relp.string() + ": " + std::to_string(bad) + " cells differ beyond " + format_g(rel) + " (" + first + ")");
+    }
+  }
+  report(files > 0 && missing == 0, "--close-to " + ref.string() + ": " + std::to_string(files) + " files, " +
+                                        std::to_string(missing) + " missing here; " + std::to_string(csvs) +
+                                        " CSV files compared to " + format_g(rel) + " relative, " +
+                                        std::to_string(pvds) + " .pvd files byte for byte");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: check_example_outputs DIR [--csv FILE COLS] [--png GLOB] [--vtk GLOB] [--pvd FILE] "
-                 "[--summary FILE] [--energy]\n";
+                 "[--summary FILE] [--energy] [--close-to REF REL [--except COL,...]]\n";
     return 2;
   }
   const fs::path dir(argv[1]);
@@ -210,7 +296,9 @@ int main(int argc, char** argv) {
     std::cerr << "check_example_outputs: no folder '" << dir.string() << "'\n";
     return 1;
   }
-  std::string summary;
+  std::string summary, close_ref;
+  double close_rel = 0;
+  std::vector<std::string> close_except;
   bool energy = false;
   for (int k = 2; k < argc; ++k) {
     const std::string a = argv[k];
@@ -234,12 +322,24 @@ int main(int argc, char** argv) {
       summary = next();
     } else if (a == "--energy") {
       energy = true;
+    } else if (a == "--close-to") {
+      close_ref = next();
+      const std::string rel = next();
+      if (!finite_number(rel, close_rel) || close_rel < 0) {
+        std::cerr << "check_example_outputs: --close-to " << close_ref << " needs a relative tolerance >= 0, not '" << rel
+                  << "'\n";
+        return 2;
+      }
+    } else if (a == "--except") {
+      std::stringstream cols(next());
+      for (std::string c; std::getline(cols, c, ',');) close_except.push_back(c);
     } else {
       std::cerr << "check_example_outputs: unknown argument '" << a << "'\n";
       return 2;
     }
   }
   if (!summary.empty()) check_summary(dir, summary, energy);
+  if (!close_ref.empty()) check_close_to(dir, close_ref, close_rel, close_except);
   std::cout << (failures ? std::to_string(failures) + " check(s) failed\n" : "all checks passed\n");
   return failures ? 1 : 0;
 }

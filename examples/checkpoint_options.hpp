@@ -43,10 +43,10 @@ struct CheckpointOptions {
 using OptionValues = std::vector<std::pair<std::string, std::string>>;
 
 /// The options that decide a run's results, each as given or its default: every option of `app`
-/// but those that only say how the run goes (--threads, --progress-seconds and the checkpoint
-/// options). Numbers are written back in one form ("20" and "2e1" are alike); a list's elements
-/// are joined by commas.
-inline OptionValues run_options(const CLI::App& app) {
+/// but those that only say how the run goes (--threads, --progress-seconds, the checkpoint
+/// options, and the driver's own `also_free`). Numbers are written back in one form ("20" and
+/// "2e1" are alike); a list's elements are joined by commas.
+inline OptionValues run_options(const CLI::App& app, const std::set<std::string>& also_free = {}) {
   static const std::set<std::string> how_it_runs = {"--help",           "--threads",        "--progress-seconds",
                                                     "--checkpoint-every", "--checkpoint-wall", "--checkpoint",
                                                     "--restart"};
@@ -61,7 +61,7 @@ inline OptionValues run_options(const CLI::App& app) {
   OptionValues out;
   for (const CLI::Option* opt : app.get_options()) {
     const std::string name = opt->get_name();
-    if (name.empty() || how_it_runs.count(name)) continue;
+    if (name.empty() || how_it_runs.count(name) || also_free.count(name)) continue;
     std::string value;
     if (opt->count() > 0) {
       for (const std::string& r : opt->results()) value += (value.empty() ? "" : ",") + canonical(r);
@@ -85,7 +85,8 @@ inline void save_run_options(burden::io::CheckpointWriter& w, const OptionValues
 /// the rest with these, a mix of two runs. Options only one side knows (another build) are not
 /// compared. A checkpoint written before the record: says so and goes on unchecked.
 inline void check_run_options(const burden::io::CheckpointReader& r, const OptionValues& mine,
-                              const std::string& program) {
+                              const std::string& program,
+                              const std::string& free = "--threads, --progress-seconds and the checkpoint options") {
   if (!r.has("app:options")) {
     std::cout << program << ": the checkpoint holds no record of its options (an older build): the options "
               << "are not compared with it; they must be the ones it was written with\n";
@@ -105,8 +106,7 @@ inline void check_run_options(const burden::io::CheckpointReader& r, const Optio
   if (!first.empty())
     throw burden::ParameterError(first.substr(first.find_first_not_of('-')),
                                  "--restart " + r.path() + " was written with other options (a restart goes on with "
-                                 "the run's own; only --threads, --progress-seconds and the checkpoint options may "
-                                 "change):" + diffs);
+                                 "the run's own; only " + free + " may change):" + diffs);
 }
 
 /// The four options; `restart_help` says what this driver's restart brings back.

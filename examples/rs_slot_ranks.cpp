@@ -6,8 +6,10 @@
 // .pvtp per frame in particles.pvd, the gas in gas.pvd, totals.csv (sums over ranks, rank 0
 // writes); the analysis runs on rank 0 on the gathered store (DomainSolver::gather_store): the
 // time-averaged solid velocity, solid fraction and flow zones per window as CSV and PNG, as
-// rs_slot writes them. SI units throughout. Checkpoints: study.save() writes a serial rs_slot
-// study's file (not wired to the command line here; rs_slot restarts are serial).
+// rs_slot writes them. SI units throughout. Checkpoints (--checkpoint-every, --checkpoint-wall,
+// --restart, and a last one on SIGINT, SIGTERM or SIGUSR1): the whole domain as one file (rank 0
+// writes it, DomainSlotStudy::save) with rank 0's accumulators; a restart, on any number of
+// ranks, writes the same outputs as an uninterrupted run on that number.
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/bed.hpp>
@@ -22,6 +24,7 @@
 #include <burden/parallel/output.hpp>
 #include <burden/scenes/slot_study_ranks.hpp>
 
+#include "checkpoint_options.hpp"
 #include "rs_slot_setup.hpp"
 
 #include <chrono>
@@ -50,21 +53,74 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   if (root) std::filesystem::create_directories(o.out);
   world.barrier();
 
-  study.pour();
+  // what the run keeps beyond the study's state, for its checkpoints (section "app:rs_slot_ranks";
+  // rank 0's values: phi and the byte counts are known there only). No padding bytes.
+  struct RunState {
+    std::int32_t phase = 0;  // 0: settling, 1: discharging
+    std::int32_t window = 0;
+    double phi = 0, t0 = 0, next_window = 0, next_snapshot = 0;
+    std::uint64_t samples = 0, particles_start = 0, discharge_from = 0, totals_bytes = 0, fields_bytes = 0;
+  } rs;
+  static_assert(sizeof(RunState) == 2 * 4 + 4 * 8 + 5 * 8, "RunState has padding bytes");
+  // rank 0's accumulators: the solid fields averaged over windows, as rs_slot writes them, the
+  // --snapshot-times windows, the residence times (the screws' and the charger's records are
+  // every rank's)
+  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  ChosenTimes chosen(o.snapshot_times, o.average_window, field);
+  analysis::ResidenceTime residence;
+  parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
+  const bool restarted = !o.checkpoints.restart.empty();
+  if (!restarted) {
+    study.pour();
+  } else {
+    study.load(o.checkpoints.restart, [&](const io::CheckpointReader& r) {  // every rank
+      examples::check_run_options(r, o.run_options, "rs_slot_ranks",
+                                  "--threads, --progress-seconds, --balance-every, the checkpoint options and the "
+                                  "number of ranks");
+      auto in = r.section("app:rs_slot_ranks");
+      in.get(rs);
+      vtk.load(in);
+      field.load(in);
+      in.finish();
+      auto rt = r.section("app:rs_slot_ranks:residence");
+      residence.load(rt);
+      rt.finish();
+      if (!chosen.empty()) {
+        auto ct = r.section("app:rs_slot_ranks:times");
+        chosen.load(ct);
+        ct.finish();
+      }
+    });
+  }
   auto& dom = study.domain();
   const std::int64_t poured = dom.totals().particles;  // collective: every rank takes part
-  if (root)
-    std::cout << "rs_slot_ranks: " << poured << " spheres of " << o.diameter * 1e3 << " mm on "
-              << world.size() << " ranks, slot " << g.width << " m x " << g.height << " m, gas "
+  if (root) {
+    if (restarted)
+      std::cout << "rs_slot_ranks: restarted from " << o.checkpoints.restart << " at step " << dom.local().step_count()
+                << ", t = " << dom.local().time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+    std::cout << "rs_slot_ranks: " << poured << " spheres of " << o.diameter * 1e3 << " mm on " << world.size()
+              << " ranks, slot " << g.width << " m x " << g.height << " m, gas "
               << (gas_on ? "on (replicated mesh)" : "off") << ", balancer every " << balance_every << " steps\n"
               << "rs_slot_ranks: " << dom.local().time_step_report().str() << "\n";
-  parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
-  parallel::TotalsCsv<Model, MpiComm> totals(dom, out + "totals.csv", {"discharged_mass_kg", "imbalance"});
+  }
+  const std::vector<std::string> totals_extra = {"discharged_mass_kg", "imbalance"};
+  std::optional<parallel::TotalsCsv<Model, MpiComm>> totals;
+  if (restarted) totals.emplace(dom, out + "totals.csv", totals_extra, io::CsvWriter::Resume{rs.totals_bytes});
+  else totals.emplace(dom, out + "totals.csv", totals_extra);
+  const std::vector<std::string> fields_header = fields_csv_header();
+  std::optional<io::CsvWriter> fields_csv;  // rank 0; begins with the discharge
+  auto open_fields_csv = [&] {
+    if (!root) return;
+    if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
+    else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
+  };
+  if (rs.phase == 1) open_fields_csv();
+
   auto progress = [&](const char* phase) {
     const auto counts = dom.owned_counts();  // collective
     const double imb = parallel::imbalance(counts);
     const parallel::Totals t = dom.totals();
-    totals.row(dom, {root ? study.screws().discharged_mass() : 0.0, root ? imb : 0.0});
+    totals->row(dom, {root ? study.screws().discharged_mass() : 0.0, root ? imb : 0.0});
     if (root)
       std::printf("  %s t = %.3f s, %lld spheres, KE %.3e J, contacts %lld, imbalance %.3f, comm %.0f %%\n", phase,
                   dom.local().time(), (long long)t.particles, t.kinetic_energy, (long long)t.contacts, imb,
@@ -72,54 +128,101 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
                       std::max(1e-9, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()));
   };
 
+  // checkpoints: every --checkpoint-every / --checkpoint-wall, and on SIGINT, SIGTERM or SIGUSR1
+  // (mpirun passes SIGUSR1 on to the ranks; a SIGTERM to mpirun kills them a few seconds later)
+  io::StopSignal stop;
+  io::CheckpointPolicy policy = o.checkpoints.policy();
+  policy.start(dom.local().time(), dom.local().step_count());
+  const std::string checkpoint_path = o.checkpoints.file(out);
+  auto write_checkpoint = [&] {  // collective
+    const auto w0 = std::chrono::steady_clock::now();
+    rs.totals_bytes = totals->bytes();
+    rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
+    const std::size_t bytes = study.save(checkpoint_path, [&](io::CheckpointWriter& w) {  // rank 0
+      examples::save_run_options(w, o.run_options);
+      auto& s = w.section("app:rs_slot_ranks");
+      s.put(rs);
+      vtk.save(s);
+      field.save(s);
+      residence.save(w.section("app:rs_slot_ranks:residence"));
+      if (!chosen.empty()) chosen.save(w.section("app:rs_slot_ranks:times"));
+    });
+    policy.written(dom.local().time(), dom.local().step_count());
+    return std::to_string(bytes / 1024) + " KiB in " +
+           io::format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), 3) + " s";
+  };
+  // between steps, collective: a checkpoint when due; true when a signal asks the run to stop. The
+  // ranks agree (one max reduction a step): a signal or a wall clock seen by one rank acts on all.
+  auto stop_now = [&] {
+    const bool due = policy.enabled() && policy.due(dom.local().time(), dom.local().step_count());
+    const double flags = world.max((stop.requested() ? 2.0 : 0.0) + (due ? 1.0 : 0.0));
+    if (flags >= 2.0) return true;
+    if (flags >= 1.0) write_checkpoint();
+    return false;
+  };
+  auto stopped = [&] {
+    const std::string how = write_checkpoint();
+    if (root)
+      std::cout << "\nrs_slot_ranks: " << (stop.requested() ? stop.name() : "a signal on another rank") << " at step "
+                << dom.local().step_count() << ", t = " << dom.local().time() << " s: checkpoint written to "
+                << checkpoint_path << " (" << how << "); go on with --restart " << checkpoint_path
+                << " and the same options (on any number of ranks)\n";
+    return 0;
+  };
+
   // 1. pour and settle (the gas closed)
-  std::uint64_t samples = 0;
-  study.settle([&] {
-    if (++samples % 20 == 0) progress("settle");
-  });
-  progress("settled");
-  vtk.particles(dom);
+  if (rs.phase == 0) {
+    study.settle(
+        [&] {
+          if (++rs.samples % 20 == 0) progress("settle");
+        },
+        stop_now);
+    if (world.max(stop.requested() ? 1.0 : 0.0) > 0) return stopped();
+    progress("settled");
+    vtk.particles(dom);
+  }
 
   // 2. the gas on, discharge and charging
-  const double t0 = dom.local().time();
-  const std::int64_t particles_start = dom.totals().particles;
-  if constexpr (gas_on) {  // every rank's replica opens its inlets
-    auto& gs = dom.local().coupling().gas();
-    for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = t0;
-  }
-  // the solid fields of rank 0's gathered store, averaged over windows, as rs_slot writes them
-  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
-  analysis::ResidenceTime residence;  // rank 0: the screws' and the charger's records are every rank's
-  double phi = 0;
-  {
+  if (rs.phase == 0) {
+    rs.phase = 1;
+    rs.t0 = dom.local().time();
+    rs.particles_start = static_cast<std::uint64_t>(dom.totals().particles);
+    rs.discharge_from = dom.local().step_count();
+    rs.next_window = rs.t0 + o.average_window;
+    rs.next_snapshot = rs.t0 + o.snapshot_every;
     const auto all = dom.gather_store();
     double top = 0;
     for (std::size_t i = 0; i < all.size(); ++i) top = std::max(top, all.x[i].y);
     const analysis::Region core{{0.25 * g.width, 0.15 * top, 0}, {0.75 * g.width, 0.75 * top, g.depth}};
-    if (root) phi = analysis::solid_fraction(all, dom.local().settings().box, core, o.diameter / 20);
-    if (root) residence.enter_all(all, t0);  // the settled bed: the initial fill
-    if (root) std::cout << "rs_slot_ranks: settled at t = " << t0 << " s, bed top " << top << " m, solid fraction " << phi << "\n";
+    if (root) {
+      rs.phi = analysis::solid_fraction(all, dom.local().settings().box, core, o.diameter / 20);
+      residence.enter_all(all, rs.t0);  // the settled bed: the initial fill
+      std::cout << "rs_slot_ranks: settled at t = " << rs.t0 << " s, bed top " << top << " m, solid fraction " << rs.phi
+                << "\n";
+    }
+    if constexpr (gas_on) {  // every rank's replica opens its inlets now (a checkpoint keeps the time)
+      auto& gs = dom.local().coupling().gas();
+      for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = rs.t0;
+    }
+    open_fields_csv();
   }
-  const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(phi, 0.1));
-  const std::vector<std::string> fields_header = fields_csv_header();
-  std::optional<io::CsvWriter> fields_csv;
-  if (root) fields_csv.emplace(out + "fields.csv", fields_header);
-  int window = 0;
+  const double t0 = rs.t0;
+  const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(rs.phi, 0.1));
   // one averaged field (rank 0) as maps and CSV rows, named by `tag`
   auto write_field_files = [&](const analysis::SlabField& f, const std::string& tag, const std::string& when,
                                io::CsvWriter& csv) { write_solid_field(out, f, v_ref, dom.local().time(), tag, when, csv); };
   const std::string ranks = ", " + std::to_string(world.size()) + " ranks";
   auto write_fields = [&] {  // the next back-to-back window
+    const int w = rs.window++;  // every rank counts: the count goes in the checkpoint
     if (!root) return;
     char tag[32];
-    std::snprintf(tag, sizeof tag, "%04d", window++);
+    std::snprintf(tag, sizeof tag, "%04d", w);
     write_field_files(field, tag,
                       "t = " + io::format_number(dom.local().time() - o.average_window, 3) + " .. " +
                           io::format_number(dom.local().time(), 3) + " s" + ranks,
                       *fields_csv);
   };
-  ChosenTimes chosen(o.snapshot_times, o.average_window, field);  // --snapshot-times (sums on rank 0)
-  auto write_chosen = [&](std::size_t k) {                         // collective: the snapshot
+  auto write_chosen = [&](std::size_t k) {  // collective: the snapshot
     if (root) {
       io::CsvWriter csv(out + "fields_" + chosen.tag(k) + ".csv", fields_header);
       write_field_files(chosen.field(k), chosen.tag(k),
@@ -132,14 +235,14 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     chosen.written(k);
   };
   const auto sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
-  const auto steps = static_cast<std::uint64_t>(o.discharge_time / o.dt);
-  double next_window = t0 + o.average_window, next_snapshot = t0 + o.snapshot_every;
-  for (std::uint64_t k = 1; k <= steps; ++k) {
+  const std::uint64_t end = rs.discharge_from + static_cast<std::uint64_t>(o.discharge_time / o.dt);
+  while (dom.local().step_count() < end) {
     const auto removed = study.discharge_step([&](std::uint64_t id, const scenes::Removed&) {
       if (root) residence.enter(id, dom.local().time());
     });
     const double t = dom.local().time();
     if (root) residence.leave_all(removed, t);
+    const std::uint64_t k = dom.local().step_count() - rs.discharge_from;
     if (k % sample_every == 0) {
       const auto all = dom.gather_store();  // collective
       if (root) {
@@ -148,17 +251,18 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       }
       if (k % (20 * sample_every) == 0) progress("discharge");
     }
-    if (t >= next_window - 0.5 * o.dt) {
+    if (t >= rs.next_window - 0.5 * o.dt) {
       write_fields();
       field.reset();
-      next_window += o.average_window;
+      rs.next_window += o.average_window;
     }
-    if (t >= next_snapshot - 0.5 * o.dt) {
+    if (t >= rs.next_snapshot - 0.5 * o.dt) {
       vtk.particles(dom);
       if constexpr (gas_on) vtk.gas(dom);
-      next_snapshot += o.snapshot_every;
+      rs.next_snapshot += o.snapshot_every;
     }
     while (const auto c = chosen.due(t - t0, o.dt)) write_chosen(*c);
+    if (stop_now()) return stopped();
   }
   while (const auto c = chosen.due(o.discharge_time, o.dt)) write_chosen(*c);  // the step count rounds down
   progress("end");
@@ -178,12 +282,12 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
                                                 "discharged_count", "max_particle_kg", "particles_start",
                                                 "particles_end"});
     summary.row("rs_slot_ranks", o.rate, dom.local().time() - t0, study.screws().discharged_mass(),
-                study.screws().discharged_count(), m_max, particles_start, t.particles);
+                study.screws().discharged_count(), m_max, rs.particles_start, t.particles);
     const double dt_dis = dom.local().time() - t0;
     std::cout << "\nrs_slot_ranks summary\n"
               << "  " << world.size() << " ranks, " << t.particles << " spheres, dt " << o.dt << " s, "
               << dom.local().step_count() << " steps, simulated " << dom.local().time() << " s\n"
-              << "  run time " << wall_s << " s, "
+              << "  run time " << wall_s << " s" << (restarted ? " (this process, since the restart)" : "") << ", "
               << static_cast<double>(dom.local().step_count()) * static_cast<double>(t.particles) / wall_s
               << " particle-steps/s over all ranks; communication up to " << 100.0 * comm_s / wall_s
               << " % of a rank's time; cuts moved " << dom.rebalances() << " times\n"
@@ -207,11 +311,19 @@ int main(int argc, char** argv) {
   CLI::App app{"rs_slot_ranks: the COREX slot study (thesis ch. 4) on MPI ranks (mpirun -np N rs_slot_ranks ...)"};
   add_options(app, o);
   app.add_option("--balance-every", balance_every, "steps between moves of the cuts (0: never)")->capture_default_str();
+  examples::add_checkpoint_options(app, o.checkpoints,
+                 "go on from a checkpoint of this program, on any number of ranks, with the same options (all but "
+                 "--threads, --progress-seconds, --balance-every and the checkpoint options are checked against the "
+                 "ones it was written with): the study, gas, screws, charger, the averaging windows, the residence "
+                 "times, the VTK series and totals.csv and fields.csv (cut back to the checkpoint) all continue as if "
+                 "the run had not stopped; on SIGINT, SIGTERM or SIGUSR1 the run writes a checkpoint and stops "
+                 "(send mpirun SIGUSR1: it passes that on to every rank)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return world.rank() == 0 ? app.exit(e) : (e.get_exit_code());
   }
+  o.run_options = examples::run_options(app, {"--balance-every"});
   try {
     apply_preset(o);
     return o.gas == "on" ? run<SlotGas>(o, world, balance_every) : run<SlotDem>(o, world, balance_every);

@@ -4,9 +4,19 @@
 # file to come out byte for byte the same (the summaries aside: they hold run times); then a
 # restart with another --seed must be refused, naming the option.
 #   -DEXE=<example> -DOUT=<folder> -DARGS=<example arguments, '|' separated>
+# On MPI ranks (a restart there agrees to round-off, not bit for bit: docs/scaling.md,
+# "Checkpoints across rank counts"):
+#   -DLAUNCH=<launcher, '|' separated: mpiexec|-n|2>   the runs' launcher
+#   -DCLOSE=<check_example_outputs>|<relative tolerance>[|<columns not compared>] instead of byte
+#            equality, every file there and the CSV files equal to the tolerance
+#            (check_example_outputs --close-to REF REL --except COLS)
+#   -DLAUNCH_OTHER=<launcher on another rank count>    then restart with it too, in the folder as
+#            the uninterrupted run left it, compared the same way
 file(REMOVE_RECURSE "${OUT}" "${OUT}_full")
 string(REPLACE "|" ";" _args "${ARGS}")
-execute_process(COMMAND "${EXE}" ${_args} --out "${OUT}" RESULT_VARIABLE rc OUTPUT_QUIET)
+string(REPLACE "|" ";" _launch "${LAUNCH}")
+string(REPLACE "|" ";" _close "${CLOSE}")
+execute_process(COMMAND ${_launch} "${EXE}" ${_args} --out "${OUT}" RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${EXE} exited with ${rc}")
 endif()
@@ -14,7 +24,7 @@ if(NOT EXISTS "${OUT}/checkpoint.bin")
   message(FATAL_ERROR "${EXE} wrote no checkpoint to ${OUT}/checkpoint.bin")
 endif()
 file(COPY "${OUT}/" DESTINATION "${OUT}_full")
-execute_process(COMMAND "${EXE}" ${_args} --out "${OUT}" --restart "${OUT}_full/checkpoint.bin"
+execute_process(COMMAND ${_launch} "${EXE}" ${_args} --out "${OUT}" --restart "${OUT}_full/checkpoint.bin"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE log)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "${EXE} --restart exited with ${rc}")
@@ -22,7 +32,43 @@ endif()
 if(NOT log MATCHES "restarted")
   message(FATAL_ERROR "${EXE} --restart did not say it restarted:\n${log}")
 endif()
+# the restarted folder against the uninterrupted one, to the tolerance
+function(compare_close dir)
+  list(GET _close 0 _check)
+  list(GET _close 1 _tol)
+  set(_except "")
+  list(LENGTH _close _n)
+  if(_n GREATER 2)
+    list(GET _close 2 _cols)
+    set(_except --except "${_cols}")
+  endif()
+  execute_process(COMMAND "${_check}" "${dir}" --close-to "${OUT}_full" ${_tol} ${_except} RESULT_VARIABLE differ
+                  OUTPUT_VARIABLE report)
+  if(NOT differ EQUAL 0)
+    message(FATAL_ERROR "${dir} differs from the uninterrupted run beyond ${_tol}:\n${report}")
+  endif()
+  string(REGEX MATCH "ok: +--close-to[^\n]*" _line "${report}")
+  message(STATUS "${_line}")
+endfunction()
+if(CLOSE)
+  compare_close("${OUT}")
+  if(LAUNCH_OTHER)
+    # --out is one of the run's options: the folder again, as the uninterrupted run left it
+    string(REPLACE "|" ";" _other "${LAUNCH_OTHER}")
+    file(REMOVE_RECURSE "${OUT}")
+    file(COPY "${OUT}_full/" DESTINATION "${OUT}")
+    execute_process(COMMAND ${_other} "${EXE}" ${_args} --out "${OUT}" --restart "${OUT}_full/checkpoint.bin"
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0 OR NOT log MATCHES "restarted")
+      message(FATAL_ERROR "${EXE} --restart on another rank count (${LAUNCH_OTHER}) exited with ${rc}:\n${log}\n${err}")
+    endif()
+    compare_close("${OUT}")
+  endif()
+endif()
 file(GLOB_RECURSE _files RELATIVE "${OUT}_full" "${OUT}_full/*")
+if(CLOSE)
+  set(_files "")
+endif()
 set(_compared 0)
 foreach(f IN LISTS _files)
   if(f MATCHES "(^|/)(checkpoint\\.bin|summary\\.txt|summary\\.csv)$")
@@ -34,10 +80,12 @@ foreach(f IN LISTS _files)
   endif()
   math(EXPR _compared "${_compared} + 1")
 endforeach()
-message(STATUS "${_compared} output files the same after the restart")
+if(NOT CLOSE)
+  message(STATUS "${_compared} output files the same after the restart")
+endif()
 
 # the same checkpoint with another option: refused before a step, naming it
-execute_process(COMMAND "${EXE}" ${_args} --seed 7 --out "${OUT}_other" --restart "${OUT}_full/checkpoint.bin"
+execute_process(COMMAND ${_launch} "${EXE}" ${_args} --seed 7 --out "${OUT}_other" --restart "${OUT}_full/checkpoint.bin"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
 if(rc EQUAL 0)
   message(FATAL_ERROR "${EXE} restarted with another --seed (and --out) than its checkpoint's:\n${log}")

@@ -376,7 +376,7 @@ TEST_CASE("checkpoint: an application's own sections travel with the state", "[i
   CHECK(v == series);
 }
 
-TEST_CASE("checkpoint: SIGINT and SIGTERM set the stop flag, the policy says when one is due", "[io][checkpoint]") {
+TEST_CASE("checkpoint: SIGINT, SIGTERM and SIGUSR1 set the stop flag, the policy says when one is due", "[io][checkpoint]") {
   {
     io::StopSignal stop;
     CHECK_FALSE(stop.requested());
@@ -390,6 +390,12 @@ TEST_CASE("checkpoint: SIGINT and SIGTERM set the stop flag, the policy says whe
     CHECK_FALSE(stop.requested());
     std::raise(SIGINT);
     CHECK(stop.signal() == SIGINT);
+  }
+  {
+    io::StopSignal stop;  // what mpirun passes on to every rank
+    std::raise(SIGUSR1);
+    CHECK(stop.requested());
+    CHECK(std::string(stop.name()) == "SIGUSR1");
   }
 
   io::CheckpointPolicy p;

@@ -442,6 +442,7 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
     const std::size_t bytes = dom.save(file);
     const double write_s = world.max(seconds_since(t0));
     const double cut_saved = np > 1 ? dom.slabs().cut[1] : NAN;
+    const std::vector<double> cuts_saved = dom.slabs().cut;
     const auto builds0 = dom.local().neighbors().builds();
     dom.run(static_cast<std::uint64_t>(m));
     const auto ref_builds = dom.local().neighbors().builds() - builds0;
@@ -457,8 +458,12 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
       std::printf("%s restarts: ranks %d, %zu particles, %d + %d steps; checkpoint %zu bytes, write %.1f ms, read %.1f ms\n",
                   name, np, c.specs.size(), n, m, bytes, 1e3 * write_s, 1e3 * read_s);
     if (rank == 0 && np > 1)
-      std::printf("  cut[1]: the writer's at the save %.4f m, the restart's %.4f m (its own options)\n", cut_saved,
-                  again.slabs().cut[1]);
+      std::printf("  cut[1]: the writer's at the save %.4f m, the restart's %.4f m (%s)\n", cut_saved,
+                  again.slabs().cut[1], opt.cuts.empty() ? "the file's" : "its own options'");
+    // as many ranks and no cuts given: the writer's slabs (the file's domain:slabs); else the options'
+    if (np > 1)
+      check(again.slabs().cut == (opt.cuts.empty() ? cuts_saved : opt.cuts),
+            std::string(name) + ": the restart's slabs are " + (opt.cuts.empty() ? "the writer's" : "its options'"), rank);
     const auto again_builds0 = again.local().neighbors().builds();
     again.run(static_cast<std::uint64_t>(m));
     // the restart rebuilds its lists at its first step, the reference when its own skin said so
@@ -492,11 +497,14 @@ void restarts(const char* name, const Scene& c, int n, int m, const DomainOption
   }
   if (rank == 0) {
     // both files hold step n of the same run: the same sections, of the same sizes (the lists the
-    // ranks assembled list as many pairs and wall pairs as the serial run's)
+    // ranks assembled list as many pairs and wall pairs as the serial run's), and on more than one
+    // rank the ranks' own last (domain:slabs: the cuts, which serial readers pass by)
     const io::CheckpointReader a(file), b(serial_file);
-    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size();
-    for (std::size_t k = 0; same && k < a.sections().size(); ++k)
+    const std::size_t own = np > 1 ? 1 : 0;
+    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size() + own;
+    for (std::size_t k = 0; same && k < b.sections().size(); ++k)
       same = a.sections()[k].name == b.sections()[k].name && a.sections()[k].size == b.sections()[k].size;
+    if (same && own) same = a.sections().back().name == "domain:slabs";
     check(same, std::string(name) + ": the DomainSolver's file has the serial Solver's sections and sizes", rank);
     std::remove(file.c_str());
     std::remove(serial_file.c_str());
@@ -686,9 +694,11 @@ void restarts_gas(const std::string& name, int layers, int n, int m, double cut,
     // the same sections as the serial Solver's file; the same sizes but the coupling's, which on
     // more than one rank holds no per-particle cell weights (recomputed at the next exchange)
     const io::CheckpointReader a(file), b(serial_file);
-    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size();
+    const std::size_t own = np > 1 ? 1 : 0;  // domain:slabs, last
+    bool same = a.composition() == b.composition() && a.sections().size() == b.sections().size() + own;
+    if (same && own) same = a.sections().back().name == "domain:slabs";
     std::size_t weights = 0;
-    for (std::size_t k = 0; same && k < a.sections().size(); ++k) {
+    for (std::size_t k = 0; same && k < b.sections().size(); ++k) {
       same = a.sections()[k].name == b.sections()[k].name;
       if (a.sections()[k].name == "coupling" && np > 1) weights = b.sections()[k].size - a.sections()[k].size;
       else same = same && a.sections()[k].size == b.sections()[k].size;
@@ -732,7 +742,8 @@ void refusals(const Scene& c, const DomainOptions& opt, const MpiComm& world) {
     check(everywhere, "refusal: " + what + " throws CheckpointError, section '" + section + "', on every rank", rank);
   };
   refused("missing file", [&] { dom.load("mpi_ck_no_such_file.bin"); }, "file");
-  refused("corrupted file", [&] { dom.load(bad); }, "contacts");
+  // the last section: the ranks' own (domain:slabs) on more than one rank, checked like the rest
+  refused("corrupted file", [&] { dom.load(bad); }, np > 1 ? "domain:slabs" : "contacts");
   Scene other = c;
   other.s.dt *= 0.5;
   DomainSolver<Dem, MpiComm> wrong(world, other.mt, other.walls, other.s, {}, opt);
@@ -817,7 +828,7 @@ int main(int argc, char** argv) {
       compare_gas<test::GasHeatDem>(12, 3000, 0.04, 1e-9, world);  // the slot's model: gas and heat
       restarts("bed", bed(9), 2000, 2000, low, world);
       restarts("periodic", periodic_gas(), 1500, 1500, {}, world);
-      // the writer's cut had followed the bed down; the restart starts from equal slabs again
+      // the writer's cut had followed the bed down; the restart on as many ranks starts from it
       restarts("balance", bed(9), 1000, 1000, bal, world);
       DomainOptions mid;
       if (world.size() == 2) mid.cuts = {0.0, 0.06, 0.12};

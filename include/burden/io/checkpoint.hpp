@@ -528,10 +528,12 @@ inline volatile std::sig_atomic_t stop_signal = 0;
 extern "C" inline void on_stop_signal(int s) { stop_signal = s; }
 }  // namespace detail
 
-/// A clean stop on SIGINT or SIGTERM: while one of these is alive, the first such signal only
-/// sets a flag (a volatile std::sig_atomic_t) that the run loop checks between steps, to write
-/// a final checkpoint and return; a second signal has its default effect (stops at once). The
-/// destructor puts the previous handlers back.
+/// A clean stop on SIGINT, SIGTERM or SIGUSR1: while one of these is alive, the first such signal
+/// only sets a flag (a volatile std::sig_atomic_t) that the run loop checks between steps, to
+/// write a final checkpoint and return; a second signal has its default effect (stops at once).
+/// SIGUSR1 is for MPI runs: Open MPI's mpirun passes it on to every rank as it is, where a
+/// SIGTERM to mpirun is followed by a SIGKILL to the ranks a few seconds later, perhaps before a
+/// large checkpoint is written. The destructor puts the previous handlers back.
 class StopSignal {
  public:
   StopSignal() {
@@ -543,23 +545,30 @@ class StopSignal {
     sa.sa_flags = SA_RESETHAND | SA_RESTART;
     ::sigaction(SIGINT, &sa, &old_int_);
     ::sigaction(SIGTERM, &sa, &old_term_);
+    ::sigaction(SIGUSR1, &sa, &old_usr1_);
   }
   ~StopSignal() {
     ::sigaction(SIGINT, &old_int_, nullptr);
     ::sigaction(SIGTERM, &old_term_, nullptr);
+    ::sigaction(SIGUSR1, &old_usr1_, nullptr);
   }
   StopSignal(const StopSignal&) = delete;
   StopSignal& operator=(const StopSignal&) = delete;
 
   bool requested() const noexcept { return detail::stop_signal != 0; }
-  /// The signal that asked for the stop (SIGINT, SIGTERM), or 0.
+  /// The signal that asked for the stop (SIGINT, SIGTERM, SIGUSR1), or 0.
   int signal() const noexcept { return detail::stop_signal; }
   const char* name() const noexcept {
-    return detail::stop_signal == SIGINT ? "SIGINT" : detail::stop_signal == SIGTERM ? "SIGTERM" : "none";
+    switch (detail::stop_signal) {
+      case SIGINT: return "SIGINT";
+      case SIGTERM: return "SIGTERM";
+      case SIGUSR1: return "SIGUSR1";
+      default: return "none";
+    }
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {}, old_term_ {}, old_usr1_ {};
 };
 
 /// When a run writes its checkpoints: every so much simulated time or so many steps, and/or every

@@ -517,7 +517,14 @@ class DomainSolver {
         // rank 0's gas replica, report and counters are the domain's; its slots are not
         if constexpr (solver_type::has_gas) whole.coupling().drop_particle_weights(std::move(reaction));
         if constexpr (solver_type::has_heat) whole.thermal().set_ages(ages);  // rates, totals, counters: rank 0's, global
-        bytes = write_checkpoint(path, whole, extra, hook);
+        // the ranks' own section, which serial readers pass by: the cuts and the balancer's turn,
+        // so that a restart on as many ranks goes on with this run's slabs (load(), read_share)
+        const auto with_slabs = [&](io::CheckpointWriter& cw) {
+          cw.section("domain:slabs").put(static_cast<std::int32_t>(opt_.axis), static_cast<std::uint64_t>(steps_ - last_balance_),
+                                        slabs_.cut);
+          if (extra) extra(cw);
+        };
+        bytes = write_checkpoint(path, whole, with_slabs, hook);
       } catch (...) {
         e = std::current_exception();
       }
@@ -736,6 +743,7 @@ class DomainSolver {
     Settings settings;                 ///< this rank's Solver settings for the file's ghost depth
     Slabs slabs;
     double depth = 0, rmax = 0;
+    std::uint64_t balance_since = 0;  ///< the writer's steps since its balancer's last turn (its slabs only)
     Buffer owned;  ///< the particle records this slab owns
     std::uint64_t count = 0;
     std::vector<Entry> pairs, walls;
@@ -764,6 +772,25 @@ class DomainSolver {
       depth_ = depth;
       rmax_ = rm;
       throw;
+    }
+    // as many ranks as the writer had, along its axis, and no cuts in the options: the writer's
+    // slabs (balanced, where it ran a balancer) and its balancer's turn; otherwise the options'
+    if (opt_.cuts.empty() && r.has("domain:slabs")) {
+      auto in = r.section("domain:slabs");
+      std::int32_t axis = 0;
+      std::uint64_t since = 0;
+      std::vector<double> cuts;
+      in.get(axis, since, cuts);
+      in.finish();
+      if (axis == opt_.axis && cuts.size() == static_cast<std::size_t>(comm_.size()) + 1) {
+        const Slabs file{axis, cuts};
+        try {
+          file.validate(g.box, depth_);
+          slabs_ = file;
+          sh.balance_since = since;
+        } catch (const ParameterError&) {  // cannot happen for the writer's scene; equal slabs then
+        }
+      }
     }
     sh.slabs = slabs_;
     sh.depth = depth_;
@@ -822,7 +849,8 @@ class DomainSolver {
     solver_.set_ghost_begin(p.size());
     for (auto& s : send_) s.clear();
     ghost_from_[0] = ghost_from_[1] = p.size();
-    steps_ = last_balance_ = 0;
+    steps_ = sh.balance_since;
+    last_balance_ = 0;
     if (!sh.pairs.empty() || !sh.walls.empty()) solver_.carry_history(std::move(sh.pairs), std::move(sh.walls));
     if (!solver_.prepared()) {
       build_ghosts();

@@ -159,6 +159,14 @@ class RootCsv {
       if (comm_.rank() == 0) csv_.emplace(path, std::move(header));
     });
   }
+  /// Go on with the file of a checkpointed run, cut back to what it held then (io::CsvWriter's
+  /// Resume; `resume.bytes` is rank 0's writer's bytes() at the checkpoint).
+  RootCsv(const C& comm, const std::string& path, std::vector<std::string> header, io::CsvWriter::Resume resume)
+      : comm_(comm) {
+    detail::collective(comm_, [&] {
+      if (comm_.rank() == 0) csv_.emplace(path, std::move(header), resume);
+    });
+  }
   /// One row of numbers (collective: rank 0 writes it).
   void row_values(const std::vector<double>& values) {
     detail::collective(comm_, [&] {
@@ -170,6 +178,8 @@ class RootCsv {
   }
   /// Rank 0's writer (empty elsewhere).
   const std::optional<io::CsvWriter>& writer() const noexcept { return csv_; }
+  /// What rank 0's file holds now, bytes (a checkpoint's Resume); 0 on the other ranks.
+  std::uintmax_t bytes() { return csv_ ? csv_->bytes() : 0; }
 
  private:
   C comm_;
@@ -188,6 +198,10 @@ class TotalsCsv {
 
   TotalsCsv(const DomainSolver<Model, C>& dom, const std::string& path, std::vector<std::string> extra_columns = {})
       : extra_(extra_columns.size()), csv_(dom.comm(), path, header(std::move(extra_columns))) {}
+  /// Go on with the file of a checkpointed run (RootCsv's Resume).
+  TotalsCsv(const DomainSolver<Model, C>& dom, const std::string& path, std::vector<std::string> extra_columns,
+            io::CsvWriter::Resume resume)
+      : extra_(extra_columns.size()), csv_(dom.comm(), path, header(std::move(extra_columns)), resume) {}
 
   /// Append the row of `dom` now (collective); `extra`: this rank's part of each extra column.
   void row(const DomainSolver<Model, C>& dom, std::vector<double> extra = {}) {
@@ -206,6 +220,8 @@ class TotalsCsv {
     csv_.row_values(v);
   }
   const std::optional<io::CsvWriter>& writer() const noexcept { return csv_.writer(); }
+  /// What rank 0's file holds now, bytes (a checkpoint's Resume); 0 on the other ranks.
+  std::uintmax_t bytes() { return csv_.bytes(); }
 
  private:
   static std::vector<std::string> header(std::vector<std::string> extra) {

@@ -11,6 +11,7 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -154,18 +155,23 @@ class DomainSlotStudy {
   // ---- checkpoints: a serial SlotStudy's file (the whole domain and the "slot" section) ----
 
   /// Write the study to `path` (rank 0 writes; the screws and charger are the same on every
-  /// rank). A SlotStudy, or a DomainSlotStudy on any rank count, restarts from it. Collective.
-  std::size_t save(const std::string& path) const {
+  /// rank), and `extra`'s sections, which rank 0 alone writes (a program's own accumulators:
+  /// what rank 0 holds is what goes in the file). A SlotStudy, or a DomainSlotStudy on any rank
+  /// count, restarts from it. Collective.
+  std::size_t save(const std::string& path, const std::function<void(io::CheckpointWriter&)>& extra = {}) const {
     return run().save(path, [&](io::CheckpointWriter& w) {
       auto& out = w.section("slot");
       out.put(t_discharge_, s_.discharge_rate);
       screws_.save(out);
       charger_.save(out);
+      if (extra) extra(w);
     });
   }
   /// Restart from a file of save() or of a serial SlotStudy of the same settings (the screws'
-  /// rate comes from the file). Builds the run if pour() has not. Collective.
-  void load(const std::string& path) {
+  /// rate comes from the file). Builds the run if pour() has not. `extra` reads the program's
+  /// own sections on every rank; if it throws (on any rank), every rank throws and the study is
+  /// left as it was. Collective.
+  void load(const std::string& path, const std::function<void(const io::CheckpointReader&)>& extra = {}) {
     if (!dom_) build({});
     double t_discharge = 0, rate = 0;
     ScrewDischarge screws = screws_;
@@ -176,6 +182,7 @@ class DomainSlotStudy {
       screws.load(in);
       charger.load(in);
       in.finish();
+      if (extra) extra(r);
     });
     t_discharge_ = t_discharge;
     s_.discharge_rate = rate;
