@@ -93,6 +93,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     });
   }
   auto& dom = study.domain();
+  const std::uint64_t first_step = dom.local().step_count();  // of this process (the throughput below)
   const std::int64_t poured = dom.totals().particles;  // collective: every rank takes part
   if (root) {
     if (restarted)
@@ -288,7 +289,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << "  " << world.size() << " ranks, " << t.particles << " spheres, dt " << o.dt << " s, "
               << dom.local().step_count() << " steps, simulated " << dom.local().time() << " s\n"
               << "  run time " << wall_s << " s" << (restarted ? " (this process, since the restart)" : "") << ", "
-              << static_cast<double>(dom.local().step_count()) * static_cast<double>(t.particles) / wall_s
+              << static_cast<double>(dom.local().step_count() - first_step) * static_cast<double>(t.particles) / wall_s
               << " particle-steps/s over all ranks; communication up to " << 100.0 * comm_s / wall_s
               << " % of a rank's time; cuts moved " << dom.rebalances() << " times\n"
               << "  discharge: set " << o.rate << " kg/s, measured " << study.screws().discharged_mass() / std::max(dt_dis, 1e-12)
