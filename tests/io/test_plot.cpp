@@ -4,6 +4,7 @@
 
 #include <burden/io/plot.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -136,4 +137,28 @@ TEST_CASE("plot: the automatic legend takes the corner with the fewest data", "[
   const auto [right3, top3] = legend_at(fixed.render());
   CHECK_FALSE(right3);
   CHECK(top3);
+}
+
+TEST_CASE("plot: a title longer than the plot area stays inside the image", "[io][plot]") {
+  Series s;
+  s.x = {0.0, 1.0};
+  s.y = {0.0, 1.0};
+  LinePlot p(560, 300);
+  // 44 glyphs of 12 px: centred over the plot area (right of the y axis' labels) it would run
+  // past the right edge
+  const std::string title = "change of the averaged solid velocity fields";
+  p.title(title).y_label("relative change").add(s);
+  const Image img = p.render();
+  const Rgb ink{0, 0, 0};
+  int first = img.width(), last = -1;
+  for (int y = 0; y < 40; ++y)  // the title's band: above the plot area
+    for (int x = 0; x < img.width(); ++x)
+      if (img.at(x, y) == ink) {
+        first = std::min(first, x);
+        last = std::max(last, x);
+      }
+  REQUIRE(last >= 0);
+  CHECK(first >= 4);                                       // not cut on the left ...
+  CHECK(last <= img.width() - 5);                          // ... nor on the right: the margin kept
+  CHECK(last - first + 1 >= text_width(title, 2) - 4);    // and it is the whole title
 }

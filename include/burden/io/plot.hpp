@@ -242,7 +242,11 @@ class LinePlot {
       fill_rect(img, left - len, py, left, py + 1, ink);
       if (!t.label.empty()) draw_label(img, left - tick - 2 * s, py, t.label, ink, s, Align::right);
     }
-    if (!title_.empty()) draw_label(img, left + pw / 2, top / 2, title_, ink, s, Align::center);
+    if (!title_.empty()) {  // over the plot area, but moved left (then right) to stay in the image
+      const int tw = text_width(title_, s);
+      const int cx = std::max(pad + tw / 2, std::min(left + pw / 2, w_ - pad - (tw - tw / 2)));
+      draw_label(img, cx, top / 2, title_, ink, s, Align::center);
+    }
     if (!xl_.empty()) draw_label(img, left + pw / 2, h_ - pad - th / 2, xl_, ink, s, Align::center);
     if (!yl_.empty()) draw_text_vertical(img, pad + th / 2, top + ph / 2, yl_, ink, s);
     if (show_legend_) {
