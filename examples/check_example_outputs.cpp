@@ -68,12 +68,14 @@ bool read_table(const fs::path& p, burden::io::CsvTable& t) {
   }
 }
 
-bool finite_number(const std::string& s, double& v) {
-  if (s.empty()) return false;
+/// The whole cell is a number (nan and inf included).
+bool number_cell(const std::string& s, double& v) {
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
+  return !s.empty() && end == s.c_str() + s.size();
 }
+
+bool finite_number(const std::string& s, double& v) { return number_cell(s, v) && std::isfinite(v); }
 
 std::vector<fs::path> glob(const fs::path& dir, const std::string& pattern) {
   const fs::path pat(pattern);
@@ -201,12 +203,6 @@ void check_summary(const fs::path& dir, const std::string& file, bool energy) {
       report(scale > 0 && std::abs(res) <= 1e-6 * scale, file + " '" + name + "': " + b);
     }
   }
-}
-
-bool number_cell(const std::string& s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size();
 }
 
 /// Two numbers within `rel` of the larger or of the column's largest magnitude `scale` (a value

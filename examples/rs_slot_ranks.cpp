@@ -105,9 +105,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << "rs_slot_ranks: " << dom.local().time_step_report().str() << "\n";
   }
   const std::vector<std::string> totals_extra = {"discharged_mass_kg", "imbalance"};
-  std::optional<parallel::TotalsCsv<Model, MpiComm>> totals;
-  if (restarted) totals.emplace(dom, out + "totals.csv", totals_extra, io::CsvWriter::Resume{rs.totals_bytes});
-  else totals.emplace(dom, out + "totals.csv", totals_extra);
+  parallel::TotalsCsv<Model, MpiComm> totals(
+      dom, out + "totals.csv", totals_extra,
+      restarted ? std::optional<io::CsvWriter::Resume>(io::CsvWriter::Resume{rs.totals_bytes}) : std::nullopt);
   const std::vector<std::string> fields_header = fields_csv_header();
   std::optional<io::CsvWriter> fields_csv;  // rank 0; begins with the discharge
   auto open_fields_csv = [&] {
@@ -121,7 +121,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     const auto counts = dom.owned_counts();  // collective
     const double imb = parallel::imbalance(counts);
     const parallel::Totals t = dom.totals();
-    totals->row(dom, {root ? study.screws().discharged_mass() : 0.0, root ? imb : 0.0});
+    totals.row(dom, {root ? study.screws().discharged_mass() : 0.0, root ? imb : 0.0});
     if (root)
       std::printf("  %s t = %.3f s, %lld spheres, KE %.3e J, contacts %lld, imbalance %.3f, comm %.0f %%\n", phase,
                   dom.local().time(), (long long)t.particles, t.kinetic_energy, (long long)t.contacts, imb,
@@ -137,7 +137,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const std::string checkpoint_path = o.checkpoints.file(out);
   auto write_checkpoint = [&] {  // collective
     const auto w0 = std::chrono::steady_clock::now();
-    rs.totals_bytes = totals->bytes();
+    rs.totals_bytes = totals.bytes();
     rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
     const std::size_t bytes = study.save(checkpoint_path, [&](io::CheckpointWriter& w) {  // rank 0
       examples::save_run_options(w, o.run_options);
@@ -152,13 +152,20 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     return std::to_string(bytes / 1024) + " KiB in " +
            io::format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(), 3) + " s";
   };
-  // between steps, collective: a checkpoint when due; true when a signal asks the run to stop. The
-  // ranks agree (one max reduction a step): a signal or a wall clock seen by one rank acts on all.
+  // between steps, collective: a checkpoint when due; true when a signal asks the run to stop. A
+  // checkpoint every so much simulated time or so many steps falls due on every rank at once; a
+  // signal or the wall clock, seen by one rank, acts on all at the next sample step (one max
+  // reduction every 0.05 s of simulated time, not every step)
+  const auto sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
   auto stop_now = [&] {
-    const bool due = policy.enabled() && policy.due(dom.local().time(), dom.local().step_count());
-    const double flags = world.max((stop.requested() ? 2.0 : 0.0) + (due ? 1.0 : 0.0));
-    if (flags >= 2.0) return true;
-    if (flags >= 1.0) write_checkpoint();
+    const std::uint64_t n = dom.local().step_count();
+    bool due = policy.due_by_run(dom.local().time(), n);
+    if (n % sample_every == 0) {
+      const double flags = world.max((stop.requested() ? 2.0 : 0.0) + (policy.due_by_wall() ? 1.0 : 0.0));
+      if (flags >= 2.0) return true;
+      due = due || flags >= 1.0;
+    }
+    if (due) write_checkpoint();
     return false;
   };
   auto stopped = [&] {
@@ -235,7 +242,6 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if constexpr (gas_on) vtk.gas(dom);
     chosen.written(k);
   };
-  const auto sample_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.05 / o.dt));
   const std::uint64_t end = rs.discharge_from + static_cast<std::uint64_t>(o.discharge_time / o.dt);
   while (dom.local().step_count() < end) {
     const auto removed = study.discharge_step([&](std::uint64_t id, const scenes::Removed&) {

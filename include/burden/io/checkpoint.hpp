@@ -38,6 +38,7 @@
 #include <cmath>
 #include <concepts>
 #include <csignal>
+#include <iterator>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -543,14 +544,10 @@ class StopSignal {
     sigemptyset(&sa.sa_mask);
     // the second Ctrl-C is not caught; interrupted system calls (a write to a pipe) resume
     sa.sa_flags = SA_RESETHAND | SA_RESTART;
-    ::sigaction(SIGINT, &sa, &old_int_);
-    ::sigaction(SIGTERM, &sa, &old_term_);
-    ::sigaction(SIGUSR1, &sa, &old_usr1_);
+    for (std::size_t k = 0; k < std::size(signals); ++k) ::sigaction(signals[k], &sa, &old_[k]);
   }
   ~StopSignal() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-    ::sigaction(SIGUSR1, &old_usr1_, nullptr);
+    for (std::size_t k = 0; k < std::size(signals); ++k) ::sigaction(signals[k], &old_[k], nullptr);
   }
   StopSignal(const StopSignal&) = delete;
   StopSignal& operator=(const StopSignal&) = delete;
@@ -568,7 +565,8 @@ class StopSignal {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {}, old_usr1_ {};
+  static constexpr int signals[] = {SIGINT, SIGTERM, SIGUSR1};
+  struct sigaction old_[std::size(signals)] {};
 };
 
 /// When a run writes its checkpoints: every so much simulated time or so many steps, and/or every
@@ -613,13 +611,16 @@ class CheckpointPolicy {
   }
   /// A checkpoint is due at (time, step): a multiple of every_time or every_steps was passed
   /// since the last one, or every_wall seconds went by.
-  bool due(double time, std::uint64_t step) const {
-    if (every_steps > 0 && step / every_steps != step_ / every_steps) return true;
-    if (every_time > 0 && slot(time) != mark_) return true;
-    if (every_wall > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count() >= every_wall)
-      return true;
-    return false;
+  bool due(double time, std::uint64_t step) const { return due_by_run(time, step) || due_by_wall(); }
+  /// The simulated-time and step criteria alone: the same answer in every process of a run
+  /// (MPI ranks need no message to agree on it).
+  bool due_by_run(double time, std::uint64_t step) const {
+    return (every_steps > 0 && step / every_steps != step_ / every_steps) || (every_time > 0 && slot(time) != mark_);
+  }
+  /// The wall-clock criterion alone: each process's own clock.
+  bool due_by_wall() const {
+    return every_wall > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_).count() >= every_wall;
   }
   /// A checkpoint was written at (time, step).
   void written(double time, std::uint64_t step) { start(time, step); }

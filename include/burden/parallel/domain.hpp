@@ -788,7 +788,9 @@ class DomainSolver {
           file.validate(g.box, depth_);
           slabs_ = file;
           sh.balance_since = since;
-        } catch (const ParameterError&) {  // cannot happen for the writer's scene; equal slabs then
+        } catch (const ParameterError&) {
+          // a larger DomainOptions::max_radius here deepens the ghosts past the writer's thinnest
+          // slab: the options' equal slabs (validated above) then
         }
       }
     }

@@ -154,17 +154,15 @@ void write_gas_vti(const DomainSolver<Model, C>& dom, const std::string& path)
 template <Comm C>
 class RootCsv {
  public:
-  RootCsv(const C& comm, const std::string& path, std::vector<std::string> header) : comm_(comm) {
-    detail::collective(comm_, [&] {
-      if (comm_.rank() == 0) csv_.emplace(path, std::move(header));
-    });
-  }
-  /// Go on with the file of a checkpointed run, cut back to what it held then (io::CsvWriter's
-  /// Resume; `resume.bytes` is rank 0's writer's bytes() at the checkpoint).
-  RootCsv(const C& comm, const std::string& path, std::vector<std::string> header, io::CsvWriter::Resume resume)
+  /// A new file; with `resume`, the file of a checkpointed run, cut back to what it held then
+  /// (io::CsvWriter's Resume; its bytes are rank 0's bytes() at the checkpoint).
+  RootCsv(const C& comm, const std::string& path, std::vector<std::string> header,
+          std::optional<io::CsvWriter::Resume> resume = {})
       : comm_(comm) {
     detail::collective(comm_, [&] {
-      if (comm_.rank() == 0) csv_.emplace(path, std::move(header), resume);
+      if (comm_.rank() != 0) return;
+      if (resume) csv_.emplace(path, std::move(header), *resume);
+      else csv_.emplace(path, std::move(header));
     });
   }
   /// One row of numbers (collective: rank 0 writes it).
@@ -196,11 +194,9 @@ class TotalsCsv {
  public:
   static constexpr bool has_heat = Solver<Model>::has_heat;
 
-  TotalsCsv(const DomainSolver<Model, C>& dom, const std::string& path, std::vector<std::string> extra_columns = {})
-      : extra_(extra_columns.size()), csv_(dom.comm(), path, header(std::move(extra_columns))) {}
-  /// Go on with the file of a checkpointed run (RootCsv's Resume).
-  TotalsCsv(const DomainSolver<Model, C>& dom, const std::string& path, std::vector<std::string> extra_columns,
-            io::CsvWriter::Resume resume)
+  /// `resume`: go on with the file of a checkpointed run (RootCsv's).
+  TotalsCsv(const DomainSolver<Model, C>& dom, const std::string& path, std::vector<std::string> extra_columns = {},
+            std::optional<io::CsvWriter::Resume> resume = {})
       : extra_(extra_columns.size()), csv_(dom.comm(), path, header(std::move(extra_columns)), resume) {}
 
   /// Append the row of `dom` now (collective); `extra`: this rank's part of each extra column.
