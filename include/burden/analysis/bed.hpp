@@ -18,6 +18,10 @@ namespace burden::analysis {
 struct Region {
   Vec3 lo, hi;
   double volume() const { return (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z); }
+  /// Bounds inclusive.
+  bool contains(const Vec3& p) const {
+    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
+  }
 };
 
 /// Solid volume fraction of the spheres inside `region`, by counting sample points on a regular
