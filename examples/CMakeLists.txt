@@ -58,6 +58,8 @@ if(BURDEN_BUILD_TESTS)
     --csv fields_at_0.2s.csv window_end_s,x_m,y_m,solid_fraction,mean_count,zone
     --csv fields_at_0.5s.csv window_end_s,x_m,y_m,solid_fraction,mean_count,zone
     --csv residence.csv id,entered_s,left_s,residence_s,initial_fill --png residence_times.png
+    --csv tracers.csv time_s,discharge_s,marked,left,still,still_share,left_share
+    --csv tracer_map.csv x_lo_m,x_hi_m,y_lo_m,y_hi_m,marked,left,still --png tracers_*.png --tracers
     --png particles_at_*.png --png flow_zones_at_*.png --vtk particles_at_*.vtp --vtk solid_fields_at_*.vti
     --png particles_*.png --png solid_fraction_*.png --png flow_zones_*.png --png gas_velocity_*.png
     --vtk particles_*.vtp --vtk gas_*.vti --vtk walls.vtp --pvd particles.pvd --pvd gas.pvd

@@ -3,7 +3,7 @@
 // each example with --preset tiny, then this). Exit status 0 when every check passes.
 //
 //   check_example_outputs DIR [--csv FILE COL,COL,...] [--png GLOB] [--vtk GLOB] [--pvd FILE]
-//                             [--summary FILE] [--energy] [--close-to REF REL [--except COL,...]]
+//                             [--summary FILE] [--energy] [--tracers] [--close-to REF REL [--except COL,...]]
 //
 // --csv      FILE exists, has a header naming every COL and at least one row, and each of those
 //            columns holds a finite number in every row (no nan, no inf, no text);
@@ -21,6 +21,10 @@
 //              same for ore_start / ore_end where present;
 // --energy   (with --summary) |energy_residual_J| <= 1e-6 x (|gas_in_J - gas_out_J| + |radiation_in_J|):
 //            the energy ledger of the heat examples closes (it does to round-off).
+// --tracers  tracers.csv against residence.csv and summary.csv (rs_slot): two ways of counting the
+//            settled bed's spheres that left, by id lookup and by the screws' removal events, must
+//            agree: at the last time, region "all" marks particles_start spheres and has as many
+//            left as residence.csv has initial-fill rows; in every row left + still <= marked.
 // --close-to every file under folder REF (but checkpoint.bin and summary.*) is under DIR too; each
 //            CSV file of REF has DIR's shape and agrees cell by cell, numbers to REL relative
 //            (|a - b| <= REL max(|a|, |b|, the column's largest |value|)), text exactly; each .pvd
@@ -221,6 +225,36 @@ std::string format_g(double v) {
   return b;
 }
 
+void check_tracers(const fs::path& dir) {
+  burden::io::CsvTable tr, res, sum;
+  if (!read_table(dir / "tracers.csv", tr) || !read_table(dir / "residence.csv", res) ||
+      !read_table(dir / "summary.csv", sum))
+    return report(false, "--tracers: tracers.csv, residence.csv or summary.csv cannot be read");
+  const int region = tr.find("region"), marked = tr.find("marked"), left = tr.find("left"), still = tr.find("still");
+  const int initial = res.find("initial_fill"), start = sum.find("particles_start");
+  if (region < 0 || marked < 0 || left < 0 || still < 0 || initial < 0 || start < 0 || sum.rows.empty())
+    return report(false, "--tracers: a column is missing");
+  auto num = [](const std::vector<std::string>& r, int k) {
+    double v = NAN;
+    if (static_cast<std::size_t>(k) < r.size()) number_cell(r[static_cast<std::size_t>(k)], v);
+    return v;
+  };
+  std::size_t bad = 0;
+  const std::vector<std::string>* last_all = nullptr;
+  for (const auto& r : tr.rows) {
+    if (!(num(r, left) + num(r, still) <= num(r, marked))) ++bad;
+    if (static_cast<std::size_t>(region) < r.size() && r[static_cast<std::size_t>(region)] == "all") last_all = &r;
+  }
+  report(bad == 0, "tracers.csv: left + still <= marked in every row" + (bad ? " (" + std::to_string(bad) + " not)" : ""));
+  if (!last_all) return report(false, "tracers.csv: no row of region 'all'");
+  std::size_t initial_left = 0;
+  for (const auto& r : res.rows) initial_left += num(r, initial) == 1 ? 1 : 0;
+  const double m = num(*last_all, marked), l = num(*last_all, left), n0 = num(sum.rows[0], start);
+  report(m == n0, "tracers.csv: " + format_g(m) + " spheres marked, " + format_g(n0) + " in the settled bed");
+  report(l == double(initial_left), "tracers.csv: " + format_g(l) + " of them left by id, " +
+                                         std::to_string(initial_left) + " by the screws' removals (residence.csv)");
+}
+
 void check_close_to(const fs::path& dir, const fs::path& ref, double rel, const std::vector<std::string>& except) {
   if (!fs::is_directory(ref)) return report(false, "--close-to: no folder '" + ref.string() + "'");
   std::size_t files = 0, missing = 0, csvs = 0, pvds = 0;
@@ -284,7 +318,7 @@ void check_close_to(const fs::path& dir, const fs::path& ref, double rel, const 
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: check_example_outputs DIR [--csv FILE COLS] [--png GLOB] [--vtk GLOB] [--pvd FILE] "
-                 "[--summary FILE] [--energy] [--close-to REF REL [--except COL,...]]\n";
+                 "[--summary FILE] [--energy] [--tracers] [--close-to REF REL [--except COL,...]]\n";
     return 2;
   }
   const fs::path dir(argv[1]);
@@ -295,7 +329,7 @@ int main(int argc, char** argv) {
   std::string summary, close_ref;
   double close_rel = 0;
   std::vector<std::string> close_except;
-  bool energy = false;
+  bool energy = false, tracers = false;
   for (int k = 2; k < argc; ++k) {
     const std::string a = argv[k];
     auto next = [&]() -> std::string {
@@ -318,6 +352,8 @@ int main(int argc, char** argv) {
       summary = next();
     } else if (a == "--energy") {
       energy = true;
+    } else if (a == "--tracers") {
+      tracers = true;
     } else if (a == "--close-to") {
       close_ref = next();
       const std::string rel = next();
@@ -335,6 +371,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!summary.empty()) check_summary(dir, summary, energy);
+  if (tracers) check_tracers(dir);
   if (!close_ref.empty()) check_close_to(dir, close_ref, close_rel, close_except);
   std::cout << (failures ? std::to_string(failures) + " check(s) failed\n" : "all checks passed\n");
   return failures ? 1 : 0;

@@ -12,6 +12,7 @@
 #include <burden/analysis/bed.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/field_map.hpp>
 #include <burden/burden.hpp>
@@ -63,6 +64,11 @@ int run(const Options& o) {
   } rs;
   std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
   analysis::ResidenceTime residence;            // from the discharge's start: charged -> discharged
+  // the settled bed's own spheres followed by id, in x-y (the depth is periodic): a dead zone is
+  // where they stay put, which cells averaged over 2.5 diameters cannot tell from a slow one
+  analysis::Tracers tracers({true, true, false});
+  const TracerRegions tracer_regions(g, o.diameter);
+  std::uint64_t tracers_bytes = 0;  // of tracers.csv at the checkpoint
   io::VtkSeries series(out + "particles.pvd");
   io::VtkSeries gas_series(out + "gas.pvd");
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
@@ -100,6 +106,15 @@ int run(const Options& o) {
       } else if (!chosen.empty()) {  // a checkpoint of a build before --snapshot-times
         std::cout << "rs_slot: the checkpoint holds no --snapshot-times windows: those open at its time start now\n";
       }
+      if (r.has("app:rs_slot:tracers")) {
+        auto ts = r.section("app:rs_slot:tracers");
+        tracers.load(ts);
+        ts.get(tracers_bytes);
+        ts.finish();
+      } else if (rs.phase == 1) {  // a checkpoint of a build before the tracers
+        tracers.mark(solver.particles(), solver.time());
+        std::cout << "rs_slot: the checkpoint holds no tracers: its bed is marked at its time\n";
+      }
     });
     std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
               << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
@@ -122,7 +137,15 @@ int run(const Options& o) {
     if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
     else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
   };
-  if (rs.phase == 1) open_fields_csv();
+  std::optional<io::CsvWriter> tracers_csv;  // tracers.csv, from the discharge's start too
+  auto open_tracers_csv = [&] {
+    if (tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
+    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{tracers_bytes});
+  };
+  if (rs.phase == 1) {
+    open_fields_csv();
+    open_tracers_csv();
+  }
 
   // checkpoints: every --checkpoint-every / --checkpoint-wall, and on SIGINT or SIGTERM
   io::StopSignal stop;
@@ -147,6 +170,9 @@ int run(const Options& o) {
         auto& ct = w.section("app:rs_slot:times");
         chosen.save(ct);
       }
+      auto& ts = w.section("app:rs_slot:tracers");
+      tracers.save(ts);
+      ts.put(static_cast<std::uint64_t>(tracers_csv ? tracers_csv->bytes() : 0));
     });
     policy.written(solver.time(), solver.step_count());
     return std::to_string(bytes / 1024) + " KiB in " +
@@ -258,7 +284,9 @@ int run(const Options& o) {
     rs.next_window = rs.t0 + o.average_window;
     rs.discharge_from = solver.step_count();
     residence.enter_all(solver.particles(), rs.t0);  // the settled bed: the initial fill
+    tracers.mark(solver.particles(), rs.t0);
     open_fields_csv();
+    open_tracers_csv();
   }
   const double t0 = rs.t0;
   const std::size_t particles_start = rs.particles_start;
@@ -290,6 +318,10 @@ int run(const Options& o) {
       gst.label = "void fraction";
       io::write_field_map(out + "porosity_" + tag + ".png", fg, eps, gst);
     }
+  };
+  auto tracer_rows = [&] {
+    tracers.update(solver.particles(), solver.time());
+    tracer_regions.rows(*tracers_csv, tracers, solver.time(), o.diameter);
   };
   auto write_fields = [&](const analysis::SlabField& f) {  // the next back-to-back window
     char tag[32];
@@ -328,6 +360,7 @@ int run(const Options& o) {
     if (solver.time() >= rs.next_window - 0.5 * o.dt) {
       write_fields(field);
       field.reset();
+      tracer_rows();
       rs.next_window += o.average_window;
     }
     if (solver.time() >= rs.next_snapshot - 0.5 * o.dt) {
@@ -339,6 +372,9 @@ int run(const Options& o) {
   }
   // a time at the very end (the step count rounds the discharge time down by up to one step)
   while (const auto k = chosen.due(o.discharge_time, o.dt)) write_chosen(*k);
+  if (tracers.update_time() < solver.time()) tracer_rows();  // the end, where it is no window's
+  const std::string tracers_line =
+      write_tracers(out, tracers, tracer_regions, g, ss.mesh_cells_x, ss.mesh_cells_y, o.diameter);
 
   // residence times: every stay that ended in the screws, as CSV and a histogram by cohort
   double bed_mass = 0;
@@ -367,7 +403,7 @@ int run(const Options& o) {
             << "  discharge: set " << o.rate << " kg/s, measured " << measured_rate << " kg/s ("
             << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass() << " kg in "
             << solver.time() - t0 << " s)\n";
-  std::cout << "  " << residence_line << "\n";
+  std::cout << "  " << residence_line << "\n  " << tracers_line << "\n";
   if constexpr (gas_on) {
     const auto& c = solver.coupling();
     std::cout << "  gas: inlets " << o.inlet_velocity << " m/s, " << c.exchanges() << " gas steps, "
@@ -378,7 +414,7 @@ int run(const Options& o) {
   }
   std::cout << "  output: " << o.out
             << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, residence.csv, "
-               "residence_times.png, summary.csv; "
+               "residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, summary.csv; "
                "*_at_<T>s.* at the --snapshot-times)\n";
   // the accuracy study's estimate for these settings (analysis/accuracy.hpp, docs/accuracy.md)
   std::cout << analysis::accuracy_summary("slot", {"velocity_field", "discharged_mass"},

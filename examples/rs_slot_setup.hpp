@@ -8,10 +8,12 @@
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/residence.hpp>
+#include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/draw.hpp>
+#include <burden/io/field_map.hpp>
 #include <burden/io/plot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
@@ -222,6 +224,72 @@ inline std::string write_residence(const std::string& out, const analysis::Resid
          line(residence.stats(analysis::Cohort::initial)) + " (timed from the discharge's start); " +
          std::to_string(residence.in_bed()) + " still in the bed; plug flow " + io::format_number(turnover, 4) +
          " s (bed mass / rate)";
+}
+
+/// The regions of the settled bed whose own spheres tracers.csv follows, by start position: the
+/// whole charge ("all", the screw troughs too), and the lowest 5 d of the floor between the two
+/// openings (where the thesis's deadman sits) and above each screw (its quasi-stagnant zones).
+struct TracerRegions {
+  std::vector<std::pair<std::string, analysis::Region>> regions;
+  TracerRegions(const scenes::SlotGeometry& g, double diameter) {
+    const auto tips = g.tips();
+    const double h = 5 * diameter, half = 0.5 * g.opening_width, lo = -g.trough_depth - 1, big = 1e9;
+    regions = {{"all", {{-big, lo, -big}, {big, big, big}}},
+               {"floor_between_tips", {{tips[0] + half, 0, -big}, {tips[1] - half, h, big}}},
+               {"floor_above_left_screw", {{-big, 0, -big}, {tips[0] - half, h, big}}},
+               {"floor_above_right_screw", {{tips[1] + half, 0, -big}, {big, h, big}}}};
+  }
+  static std::vector<std::string> header() {
+    return {"time_s", "discharge_s", "region", "marked", "left", "still", "still_share", "left_share",
+            "displacement_p50_m", "displacement_p90_m"};
+  }
+  /// One row per region into `csv` (tracers.csv); `still`: the distance that counts as still, m.
+  void rows(io::CsvWriter& csv, const analysis::Tracers& tr, double t, double still) const {
+    for (const auto& [name, r] : regions) {
+      const auto s = tr.summary(still, &r);
+      csv.row(t, t - tr.mark_time(), name, s.marked, s.left, s.still, s.still_share(), s.left_share(), s.p50, s.p90);
+    }
+  }
+};
+
+/// The settled bed's own spheres at the end of a run, by start cell (the fields' grid over the
+/// slot): tracer_map.csv, tracers_still.png (the share within `still` m of its start: 1 where the
+/// bed is dead) and tracers_left.png (the share discharged); returns the summary line.
+inline std::string write_tracers(const std::string& out, const analysis::Tracers& tr, const TracerRegions& regions,
+                                 const scenes::SlotGeometry& g, int nx, int ny, double still) {
+  const auto cells = tr.map(nx, ny, {0, 0, 0}, {g.width, g.height, 0}, still);
+  std::vector<double> still_share(cells.size()), left_share(cells.size());
+  {
+    io::CsvWriter csv(out + "tracer_map.csv", {"i", "j", "x_lo_m", "x_hi_m", "y_lo_m", "y_hi_m", "marked", "left",
+                                               "still", "still_share", "left_share", "displacement_p50_m"});
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const auto& s = cells[c].summary;
+      const double nan = std::nan("");
+      still_share[c] = s.marked ? s.still_share() : nan;
+      left_share[c] = s.marked ? s.left_share() : nan;
+      csv.row(c % std::size_t(nx), c / std::size_t(nx), cells[c].x_lo, cells[c].x_hi, cells[c].y_lo, cells[c].y_hi,
+              s.marked, s.left, s.still, still_share[c], left_share[c], s.p50);
+    }
+  }
+  const double after = tr.update_time() - tr.mark_time();
+  const io::FieldGrid fg{nx, ny, 0, g.width, 0, g.height};
+  io::FieldMapStyle st;
+  st.vmin = 0;
+  st.vmax = 1;
+  st.title = "settled bed's spheres within " + io::format_number(still * 1e3, 3) + " mm of their start, after " +
+             io::format_number(after, 4) + " s";
+  st.label = "share, by start cell";
+  io::write_field_map(out + "tracers_still.png", fg, still_share, st);
+  st.title = "settled bed's spheres discharged, after " + io::format_number(after, 4) + " s";
+  io::write_field_map(out + "tracers_left.png", fg, left_share, st);
+  std::string line = "tracers (tracers.csv, tracer_map.csv): of the settled bed's spheres after " +
+                     io::format_number(after, 4) + " s";
+  for (const auto& [name, r] : regions.regions) {
+    const auto s = tr.summary(still, &r);
+    line += "; " + name + " " + std::to_string(s.marked) + ": " + io::format_number(100 * s.left_share(), 3) +
+            " % left, " + io::format_number(100 * s.still_share(), 3) + " % still";
+  }
+  return line + " (still: within " + io::format_number(still * 1e3, 3) + " mm of the start in x-y)";
 }
 
 /// The slot study's settings the options give (the inlets closed: opened after settling).
