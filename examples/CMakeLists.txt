@@ -83,7 +83,7 @@ if(BURDEN_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_launch}" -DEXE=$<TARGET_FILE:rs_slot_ranks>
                      -DCHECK=$<TARGET_FILE:check_example_outputs> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_ranks
                      "-DARGS=--preset|tiny|--threads|1"
-                     "-DCHECKS=--csv|totals.csv|time_s,particles,mass_kg,discharged_mass_kg,imbalance|--csv|fields.csv|window_end_s,x_m,y_m,solid_fraction,mean_count|--csv|fields_at_0.5s.csv|window_end_s,x_m,y_m,solid_fraction,mean_count,zone|--png|flow_zones_at_*.png|--png|flow_zones_*.png|--png|solid_fraction_*.png|--csv|residence.csv|id,entered_s,left_s,residence_s,initial_fill|--png|residence_times.png|--pvd|particles.pvd|--pvd|gas.pvd|--summary|summary.csv"
+                     "-DCHECKS=--csv|totals.csv|time_s,particles,mass_kg,discharged_mass_kg,imbalance|--csv|fields.csv|window_end_s,x_m,y_m,solid_fraction,mean_count|--csv|fields_at_0.5s.csv|window_end_s,x_m,y_m,solid_fraction,mean_count,zone|--png|flow_zones_at_*.png|--png|flow_zones_*.png|--png|solid_fraction_*.png|--csv|residence.csv|id,entered_s,left_s,residence_s,initial_fill|--png|residence_times.png|--csv|tracers.csv|time_s,marked,left,still|--png|tracers_*.png|--tracers|--pvd|particles.pvd|--pvd|gas.pvd|--summary|summary.csv"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example_test.cmake)
     set_tests_properties("example: rs_slot_ranks tiny on 2 ranks" PROPERTIES LABELS "example;slow;mpi" TIMEOUT 300 PROCESSORS 2
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")

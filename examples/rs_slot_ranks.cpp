@@ -15,6 +15,7 @@
 #include <burden/analysis/bed.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
@@ -68,6 +69,11 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
   ChosenTimes chosen(o.snapshot_times, o.average_window, field);
   analysis::ResidenceTime residence;
+  // the settled bed's own spheres followed by id (rs_slot's tracers.csv and maps), on rank 0
+  analysis::Tracers tracers({true, true, false});
+  const TracerRegions tracer_regions(g, o.diameter);
+  std::uint64_t tracers_bytes = 0;  // of tracers.csv at the checkpoint
+  bool mark_tracers = false;        // a checkpoint of a build before the tracers: mark its bed
   parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
   const bool restarted = !o.checkpoints.restart.empty();
   if (!restarted) {
@@ -89,6 +95,14 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
         auto ct = r.section("app:rs_slot_ranks:times");
         chosen.load(ct);
         ct.finish();
+      }
+      if (r.has("app:rs_slot_ranks:tracers")) {
+        auto ts = r.section("app:rs_slot_ranks:tracers");
+        tracers.load(ts);
+        ts.get(tracers_bytes);
+        ts.finish();
+      } else {
+        mark_tracers = rs.phase == 1;
       }
     });
   }
@@ -115,7 +129,23 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
     else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
   };
-  if (rs.phase == 1) open_fields_csv();
+  std::optional<io::CsvWriter> tracers_csv;  // rank 0; begins with the discharge too
+  auto open_tracers_csv = [&] {
+    if (!root) return;
+    if (tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
+    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{tracers_bytes});
+  };
+  if (mark_tracers) {
+    const auto all = dom.gather_store();  // collective
+    if (root) {
+      tracers.mark(all, dom.local().time());
+      std::cout << "rs_slot_ranks: the checkpoint holds no tracers: its bed is marked at its time\n";
+    }
+  }
+  if (rs.phase == 1) {
+    open_fields_csv();
+    open_tracers_csv();
+  }
 
   auto progress = [&](const char* phase) {
     const auto counts = dom.owned_counts();  // collective
@@ -147,6 +177,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       field.save(s);
       residence.save(w.section("app:rs_slot_ranks:residence"));
       if (!chosen.empty()) chosen.save(w.section("app:rs_slot_ranks:times"));
+      auto& ts = w.section("app:rs_slot_ranks:tracers");
+      tracers.save(ts);
+      ts.put(static_cast<std::uint64_t>(tracers_csv ? tracers_csv->bytes() : 0));
     });
     policy.written(dom.local().time(), dom.local().step_count());
     return std::to_string(bytes / 1024) + " KiB in " +
@@ -205,6 +238,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (root) {
       rs.phi = analysis::solid_fraction(all, dom.local().settings().box, core, o.diameter / 20);
       residence.enter_all(all, rs.t0);  // the settled bed: the initial fill
+      tracers.mark(all, rs.t0);
       std::cout << "rs_slot_ranks: settled at t = " << rs.t0 << " s, bed top " << top << " m, solid fraction " << rs.phi
                 << "\n";
     }
@@ -213,6 +247,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       for (std::size_t k = 0; k < gs.inlet_count(); ++k) gs.inlet(k).start_time = rs.t0;
     }
     open_fields_csv();
+    open_tracers_csv();
   }
   const double t0 = rs.t0;
   const double v_ref = analysis::mean_descent_speed(o.rate, o.density, g.width, g.depth, std::max(rs.phi, 0.1));
@@ -229,6 +264,11 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
                       "t = " + io::format_number(dom.local().time() - o.average_window, 3) + " .. " +
                           io::format_number(dom.local().time(), 3) + " s" + ranks,
                       *fields_csv);
+  };
+  auto tracer_rows = [&](const auto& all) {  // rank 0, on the gathered store
+    if (!root) return;
+    tracers.update(all, dom.local().time());
+    tracer_regions.rows(*tracers_csv, tracers, dom.local().time(), o.diameter);
   };
   auto write_chosen = [&](std::size_t k) {  // collective: the snapshot
     if (root) {
@@ -261,6 +301,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (t >= rs.next_window - 0.5 * o.dt) {
       write_fields();
       field.reset();
+      tracer_rows(dom.gather_store());  // collective
       rs.next_window += o.average_window;
     }
     if (t >= rs.next_snapshot - 0.5 * o.dt) {
@@ -284,6 +325,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       bed_mass += m;
     }
     const std::string residence_line = write_residence(out, residence, bed_mass / o.rate);
+    if (tracers.update_time() < dom.local().time()) tracer_rows(end_store);  // the end, where it is no window's
+    const std::string tracers_line =
+        write_tracers(out, tracers, tracer_regions, g, ss.mesh_cells_x, ss.mesh_cells_y, o.diameter);
     // the CI checker's summary (examples/check_example_outputs.cpp), as rs_slot writes it
     io::CsvWriter summary(out + "summary.csv", {"case", "set_rate_kg_s", "discharge_s", "discharged_kg",
                                                 "discharged_count", "max_particle_kg", "particles_start",
@@ -302,8 +346,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << " kg/s (" << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass()
               << " kg in " << dt_dis << " s)\n"
               << "  " << residence_line << "\n"
+              << "  " << tracers_line << "\n"
               << "  output: " << o.out << "/ (particles.pvd with a piece per rank, gas.pvd, totals.csv, fields.csv, "
-              << "residence.csv, residence_times.png, solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
+              << "residence.csv, residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
   }
   return 0;
 }
