@@ -18,7 +18,10 @@
 // - heating: the bed temperature against time and height, the end temperature against the
 //   discharge rate (a least-squares line and its R^2);
 // - burden distribution: the central band's solid fraction and temperature against the rest,
-//   and the HER shares by mechanism.
+//   and the HER shares by mechanism;
+// - the deadman without a mesh (tracers.csv, where a run wrote one): the share of the settled
+//   bed's spheres that started on the floor between the screw tips (and above each screw) and are
+//   still within one diameter of their start, or have been discharged, against time.
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/field_output.hpp>
@@ -278,6 +281,47 @@ struct Md {
   Md& operator<<(const T& v) { s << v; return *this; }
 };
 
+/// The settled bed's own spheres by start region (tracers.csv of rs_slot / rs_slot_ranks), for the
+/// runs that wrote one: a table of the last row per region and ch4_tracers.png, the share still
+/// within one diameter of its start against time, per run, on the floor between the tips.
+void chapter4_tracers(const std::vector<SlotRun>& runs, const fs::path& out, Md& md) {
+  const char* regions[] = {"floor_between_tips", "floor_above_left_screw", "floor_above_right_screw", "all"};
+  io::LinePlot plot(760, 460);
+  plot.title("settled floor between the tips: spheres still within one diameter").x_label("time since discharge start (s)")
+      .y_label("share of its spheres").y_range(0, 1.05);
+  bool any = false;
+  for (const SlotRun& r : runs) {
+    const fs::path path = fs::path(r.dir) / "tracers.csv";
+    if (!fs::exists(path)) continue;
+    const io::CsvTable t = read_run_csv(path.string());
+    const auto region = t.strings("region");
+    const auto time = t.numbers("discharge_s"), marked = t.numbers("marked"), still = t.numbers("still_share"),
+               left = t.numbers("left_share"), p50 = t.numbers("displacement_p50_m");
+    if (!any)
+      md << "The settled bed's own spheres by start region (tracers.csv: still = within one diameter of the start "
+            "in x-y, left = discharged; last row):\n\n| run | after (s) | region | spheres | still | left | median "
+            "displacement of the rest (m) |\n|---|---|---|---|---|---|---|\n";
+    any = true;
+    for (const char* name : regions) {
+      std::vector<double> x, y;
+      std::size_t last = region.size();
+      for (std::size_t k = 0; k < region.size(); ++k)
+        if (region[k] == name) {
+          x.push_back(time[k]);
+          y.push_back(still[k]);
+          last = k;
+        }
+      if (last == region.size()) continue;
+      md << "| " << r.label << " | " << num(time[last], 4) << " | " << name << " | " << num(marked[last], 5) << " | "
+         << pct(still[last]) << " % | " << pct(left[last]) << " % | " << num(p50[last], 3) << " |\n";
+      if (std::string(name) == "floor_between_tips") plot.add(r.label, x, y, io::Style::line_and_markers);
+    }
+  }
+  if (!any) return;
+  plot.write((out / "ch4_tracers.png").string());
+  md << "\nFigure: `ch4_tracers.png`.\n\n";
+}
+
 void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fraction, const fs::path& out, Md& md) {
   md << "## Chapter 4: gas-solid flow (rs_slot)\n\n";
   io::LinePlot steady(760, 460), rate(760, 460);
@@ -501,6 +545,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     md << " |\n";
   }
   md << "\n";
+  chapter4_tracers(runs, out, md);
   md << "Figures: `ch4_fields.png` (a row per run: solid velocity, zones, solid fraction, gas), `ch4_steadiness.png`, "
         "`ch4_discharge_rate.png`.\n\n";
 }
