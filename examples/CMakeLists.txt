@@ -135,5 +135,31 @@ if(BURDEN_BUILD_TESTS)
     set_tests_properties("example: rs_slot_ranks tiny restart on 2 and 1 ranks" PROPERTIES LABELS "example;slow;mpi"
       TIMEOUT 300 PROCESSORS 2
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+    # a run handed between the drivers: rs_slot's checkpoint taken over by rs_slot_ranks on 2 ranks,
+    # and back; what both write must agree with the uninterrupted run (run_handover_test.cmake)
+    set(_common "fields.csv|fields_at_*.csv|residence.csv|tracers.csv|tracer_map.csv")
+    set(_hand "--preset|tiny|--threads|1|--progress-seconds|30|--checkpoint-every|2000steps")
+    foreach(dir serial_to_ranks ranks_to_serial)
+      if(dir STREQUAL "serial_to_ranks")
+        set(_first rs_slot)
+        set(_second rs_slot_ranks)
+        set(_l1 "")
+        set(_l2 "${_launch}")
+        set(_name "example: rs_slot tiny taken over by rs_slot_ranks on 2 ranks")
+      else()
+        set(_first rs_slot_ranks)
+        set(_second rs_slot)
+        set(_l1 "${_launch}")
+        set(_l2 "")
+        set(_name "example: rs_slot_ranks tiny on 2 ranks taken over by rs_slot")
+      endif()
+      add_test(NAME "${_name}"
+               COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_l1}" "-DLAUNCH_OTHER=${_l2}" -DEXE=$<TARGET_FILE:${_first}>
+                       -DEXE_OTHER=$<TARGET_FILE:${_second}> -DCHECK=$<TARGET_FILE:check_example_outputs> -DREL=1e-9
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/handover_${dir} "-DARGS=${_hand}"
+                       "-DCOMMON=${_common}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_handover_test.cmake)
+      set_tests_properties("${_name}" PROPERTIES LABELS "example;slow;mpi" TIMEOUT 300 PROCESSORS 2
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+    endforeach()
   endif()
 endif()

@@ -5,7 +5,8 @@
 // and PNG: particles by initial height band, the solid velocity field, the flow zones, the gas
 // velocity and porosity. SI units throughout. `rs_slot --help` lists every parameter.
 // Checkpoints (io/checkpoint.hpp): --checkpoint-every, --checkpoint-wall; SIGINT or SIGTERM writes
-// one and stops; --restart goes on from one and writes the same outputs as an uninterrupted run.
+// one and stops; --restart goes on from one and writes the same outputs as an uninterrupted run,
+// or from one of rs_slot_ranks (a run moved off a cluster: rs_slot_setup.hpp's SlotRun).
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/accuracy.hpp>
@@ -55,24 +56,27 @@ int run(const Options& o) {
   scenes::SlotStudy<Model> study(ss, mats);
   auto& solver = study.solver();
   const std::string out = o.out + "/";
-  // what the run keeps beyond the study's state, for its checkpoints (section "app:rs_slot")
-  struct RunState {
-    std::int32_t phase = 0;  // 0: settling, 1: discharging
-    std::int32_t frame = 0, window = 0;
-    double rest = 1, top = 0, phi = 0, t0 = 0, next_snapshot = 0, next_window = 0;
-    std::uint64_t particles_start = 0, discharge_from = 0, history_bytes = 0, fields_bytes = 0;
-  } rs;
+  // rs_slot's own part of its checkpoints (section "app:rs_slot"; the part rs_slot_ranks shares is
+  // SlotRun's): rs_slot_ranks writes no height bands and no history.csv
+  struct Own {
+    double rest = 1, top = 0;
+    std::uint64_t history_bytes = 0;
+  } own;
+  static_assert(sizeof(Own) == 3 * 8, "Own has padding bytes");
+  std::int32_t frame = 0;                       // snapshots written (particles_<frame>, gas_<frame>)
   std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
   analysis::ResidenceTime residence;            // from the discharge's start: charged -> discharged
   // the settled bed's own spheres followed by id, in x-y (the depth is periodic): a dead zone is
   // where they stay put, which cells averaged over 2.5 diameters cannot tell from a slow one
   analysis::Tracers tracers({true, true, false});
   const TracerRegions tracer_regions(g, o.diameter);
-  std::uint64_t tracers_bytes = 0;  // of tracers.csv at the checkpoint
   io::VtkSeries series(out + "particles.pvd");
   io::VtkSeries gas_series(out + "gas.pvd");
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
   ChosenTimes chosen(o.snapshot_times, o.average_window, field);  // --snapshot-times
+  SlotRun run{{}, field, chosen, residence, tracers};                // what rs_slot_ranks shares
+  SlotRun::State& rs = run.state;
+  bool handed_over = false;  // restarted from a checkpoint of rs_slot_ranks
   const std::vector<std::string> history_header = {"time_s", "phase", "particles", "kinetic_energy_J", "contacts",
                                                    "max_overlap_ratio", "discharged_mass_kg", "set_mass_kg",
                                                    "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"};
@@ -82,42 +86,28 @@ int run(const Options& o) {
   } else {
     io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
       examples::check_run_options(r, o.run_options, "rs_slot");
-      auto in = r.section("app:rs_slot");
-      std::vector<std::pair<std::uint64_t, int>> bands;
-      in.get(rs, bands);
-      series.load(in);
-      gas_series.load(in);
-      field.load(in);
-      in.finish();
-      band.insert(bands.begin(), bands.end());
-      if (r.has("app:rs_slot:residence")) {
-        auto rt = r.section("app:rs_slot:residence");
-        residence.load(rt);
-        rt.finish();
-      } else if (rs.phase == 1) {  // a checkpoint of a build before the residence times
-        residence.enter_all(solver.particles(), solver.time());
-        std::cout << "rs_slot: the checkpoint holds no residence times: they count from its time, its bed as the "
-                     "initial fill\n";
-      }
-      if (r.has("app:rs_slot:times")) {
-        auto ct = r.section("app:rs_slot:times");
-        chosen.load(ct);
-        ct.finish();
-      } else if (!chosen.empty()) {  // a checkpoint of a build before --snapshot-times
-        std::cout << "rs_slot: the checkpoint holds no --snapshot-times windows: those open at its time start now\n";
-      }
-      if (r.has("app:rs_slot:tracers")) {
-        auto ts = r.section("app:rs_slot:tracers");
-        tracers.load(ts);
-        ts.get(tracers_bytes);
-        ts.finish();
-      } else if (rs.phase == 1) {  // a checkpoint of a build before the tracers
-        tracers.mark(solver.particles(), solver.time());
-        std::cout << "rs_slot: the checkpoint holds no tracers: its bed is marked at its time\n";
+      run.load(r, [&](auto& in) {  // the VTK series, as rs_slot_ranks writes them too
+        std::uint64_t frames = 0, gas_frames = 0;
+        in.get(frames, gas_frames);
+        frame = static_cast<std::int32_t>(std::max(frames, gas_frames));
+        series.load(in);
+        if constexpr (gas_on) gas_series.load(in);
+      });
+      handed_over = !r.has("app:rs_slot");
+      if (!handed_over) {
+        auto in = r.section("app:rs_slot");
+        std::vector<std::pair<std::uint64_t, int>> bands;
+        in.get(own, bands);
+        in.finish();
+        band.insert(bands.begin(), bands.end());
       }
     });
     std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
               << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+    if (handed_over)
+      std::cout << "rs_slot: the checkpoint is rs_slot_ranks': the study, the averaging windows, fields.csv, "
+                   "tracers.csv, the residence times and the VTK series go on; history.csv begins at this time, and "
+                   "the spheres charged before it are grey in the snapshots (the height bands are rs_slot's own)\n";
   }
   const std::uint64_t first_step = solver.step_count();  // of this process (the throughput below)
   std::cout << "rs_slot: " << solver.size() << " spheres of " << o.diameter * 1e3 << " mm, slot " << g.width << " m x "
@@ -128,9 +118,9 @@ int run(const Options& o) {
             << "\nrs_slot: " << solver.time_step_report().str() << "\n";
 
   io::write_walls_vtp(out + "walls.vtp", solver.walls(), solver.settings().box);
-  io::CsvWriter history = o.checkpoints.restart.empty()
+  io::CsvWriter history = own.history_bytes == 0
                               ? io::CsvWriter(out + "history.csv", history_header)
-                              : io::CsvWriter(out + "history.csv", history_header, io::CsvWriter::Resume{rs.history_bytes});
+                              : io::CsvWriter(out + "history.csv", history_header, io::CsvWriter::Resume{own.history_bytes});
   // fields.csv begins with the discharge
   std::optional<io::CsvWriter> fields_csv;
   auto open_fields_csv = [&] {
@@ -139,8 +129,8 @@ int run(const Options& o) {
   };
   std::optional<io::CsvWriter> tracers_csv;  // tracers.csv, from the discharge's start too
   auto open_tracers_csv = [&] {
-    if (tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
-    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{tracers_bytes});
+    if (rs.tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
+    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{rs.tracers_bytes});
   };
   if (rs.phase == 1) {
     open_fields_csv();
@@ -154,25 +144,20 @@ int run(const Options& o) {
   const std::string checkpoint_path = o.checkpoints.file(out);
   auto write_checkpoint = [&] {
     const auto w0 = std::chrono::steady_clock::now();
-    rs.history_bytes = history.bytes();
+    own.history_bytes = history.bytes();
     rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
+    rs.tracers_bytes = tracers_csv ? tracers_csv->bytes() : 0;
     const std::size_t bytes = io::save_checkpoint(checkpoint_path, study, [&](io::CheckpointWriter& w) {
       examples::save_run_options(w, o.run_options);
+      run.save(w, [&](auto& s) {
+        s.put(static_cast<std::uint64_t>(frame), static_cast<std::uint64_t>(frame));
+        series.save(s);
+        if constexpr (gas_on) gas_series.save(s);
+      });
       auto& s = w.section("app:rs_slot");
       std::vector<std::pair<std::uint64_t, int>> bands(band.begin(), band.end());
       std::sort(bands.begin(), bands.end());
-      s.put(rs, bands);
-      series.save(s);
-      gas_series.save(s);
-      field.save(s);
-      residence.save(w.section("app:rs_slot:residence"));
-      if (!chosen.empty()) {
-        auto& ct = w.section("app:rs_slot:times");
-        chosen.save(ct);
-      }
-      auto& ts = w.section("app:rs_slot:tracers");
-      tracers.save(ts);
-      ts.put(static_cast<std::uint64_t>(tracers_csv ? tracers_csv->bytes() : 0));
+      s.put(own, bands);
     });
     policy.written(solver.time(), solver.step_count());
     return std::to_string(bytes / 1024) + " KiB in " +
@@ -195,7 +180,7 @@ int run(const Options& o) {
   // a snapshot: particles_<frame> (or particles_<tag> at a chosen time) and the gas beside it
   auto snapshot = [&](const std::string& title, const std::string& tag = {}) {
     char numbered[16];
-    std::snprintf(numbered, sizeof numbered, "%04d", rs.frame);
+    std::snprintf(numbered, sizeof numbered, "%04d", frame);
     const std::string name = "particles_" + (tag.empty() ? std::string(numbered) : tag);
     const auto& p = solver.particles();
     std::vector<double> b(p.size());
@@ -218,7 +203,7 @@ int run(const Options& o) {
                          return io::category(static_cast<std::size_t>(b[i]));
                        },
                        st, &solver.walls());
-    if (tag.empty()) ++rs.frame;  // the numbered series stays without gaps
+    if (tag.empty()) ++frame;  // the numbered series stays without gaps
   };
   auto gas_numbers = [&](double& inflow, double& dp, int& it) {
     inflow = dp = 0;
@@ -247,25 +232,25 @@ int run(const Options& o) {
   io::Progress progress(static_cast<std::uint64_t>(o.settle_time / o.dt) + discharge_steps,
                         io::ProgressEvery::wall_seconds(o.progress_seconds));
   if (rs.phase == 0) {
-    rs.rest = study.settle(
+    own.rest = study.settle(
         [&] {
           record("settle", 0, 0);
           progress.update(io::sample(solver));
         },
         stop_now);
     if (stop.requested()) return stopped();
-    for (std::size_t i = 0; i < solver.size(); ++i) rs.top = std::max(rs.top, solver.particles().x[i].y);
+    for (std::size_t i = 0; i < solver.size(); ++i) own.top = std::max(own.top, solver.particles().x[i].y);
     for (std::size_t i = 0; i < solver.size(); ++i) {
       const double y = solver.particles().x[i].y;
       // spheres already in the screw troughs are grey; the bed's bands count from the floor up
-      band[solver.particles().id[i]] = y < 0 ? -1 : std::clamp(static_cast<int>(y / rs.top * o.bands), 0, o.bands - 1);
+      band[solver.particles().id[i]] = y < 0 ? -1 : std::clamp(static_cast<int>(y / own.top * o.bands), 0, o.bands - 1);
     }
   }
-  const double top = rs.top;
+  const double top = own.top;
   const analysis::Region core{{0.25 * g.width, 0.15 * top, 0}, {0.75 * g.width, 0.75 * top, g.depth}};
   if (rs.phase == 0) {
     rs.phi = analysis::solid_fraction(solver.particles(), solver.settings().box, core, o.diameter / 20);
-    std::cout << "rs_slot: settled at t = " << solver.time() << " s (rest measure " << rs.rest << "), bed top " << top
+    std::cout << "rs_slot: settled at t = " << solver.time() << " s (rest measure " << own.rest << "), bed top " << top
               << " m, solid fraction " << rs.phi << " (porosity " << 1 - rs.phi << ")\n";
     snapshot("settled bed, t = " + io::format_number(solver.time(), 3) + " s");
   }
@@ -352,7 +337,9 @@ int run(const Options& o) {
     });
     residence.leave_all(removed, solver.time());
     progress.update(io::sample(solver));
-    if (solver.step_count() % sample_every == 0) {
+    // every 0.05 s of discharge, counted from its start as rs_slot_ranks counts: a run handed
+    // between the two samples at the same steps
+    if ((solver.step_count() - rs.discharge_from) % sample_every == 0) {
       record("discharge", study.screws().discharged_mass(), o.rate * (solver.time() - t0));
       field.add(solver.particles());
       chosen.sample(solver.time() - t0, solver.particles(), o.dt);
@@ -431,9 +418,11 @@ int main(int argc, char** argv) {
   add_options(app, o);
   examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with): the "
-                 "solver, gas, screws, charger, the height bands, the averaging window, the VTK series and history.csv "
-                 "and fields.csv (cut back to the checkpoint) all continue as if the run had not stopped; on SIGINT or "
-                 "SIGTERM the run writes a checkpoint and stops");
+                 "solver, gas, screws, charger, the height bands, the averaging windows, the residence times, the "
+                 "tracers, the VTK series and history.csv, fields.csv and tracers.csv (cut back to the checkpoint) all "
+                 "continue as if the run had not stopped; on SIGINT or SIGTERM the run writes a checkpoint and stops. "
+                 "A checkpoint of rs_slot_ranks is taken over too: all of that but the height bands and history.csv, "
+                 "which begin at the restart");
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
   try {

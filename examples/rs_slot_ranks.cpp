@@ -9,7 +9,9 @@
 // rs_slot writes them. SI units throughout. Checkpoints (--checkpoint-every, --checkpoint-wall,
 // --restart, and a last one on SIGINT, SIGTERM or SIGUSR1): the whole domain as one file (rank 0
 // writes it, DomainSlotStudy::save) with rank 0's accumulators; a restart, on any number of
-// ranks, writes the same outputs as an uninterrupted run on that number.
+// ranks, writes the same outputs as an uninterrupted run on that number. A checkpoint of rs_slot
+// is taken over (rs_slot_setup.hpp's SlotRun: a run moved onto a cluster), and rs_slot takes
+// over this program's.
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/bed.hpp>
@@ -54,26 +56,22 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   if (root) std::filesystem::create_directories(o.out);
   world.barrier();
 
-  // what the run keeps beyond the study's state, for its checkpoints (section "app:rs_slot_ranks";
-  // rank 0's values: phi and the byte counts are known there only). No padding bytes.
-  struct RunState {
-    std::int32_t phase = 0;  // 0: settling, 1: discharging
-    std::int32_t window = 0;
-    double phi = 0, t0 = 0, next_window = 0, next_snapshot = 0;
-    std::uint64_t samples = 0, particles_start = 0, discharge_from = 0, totals_bytes = 0, fields_bytes = 0;
-  } rs;
-  static_assert(sizeof(RunState) == 2 * 4 + 4 * 8 + 5 * 8, "RunState has padding bytes");
+  // rs_slot_ranks' own part of its checkpoints (section "app:rs_slot_ranks"; the part rs_slot
+  // shares is SlotRun's, below): rs_slot writes no totals.csv
+  struct Own {
+    std::uint64_t samples = 0, totals_bytes = 0;
+  } own;
   // rank 0's accumulators: the solid fields averaged over windows, as rs_slot writes them, the
   // --snapshot-times windows, the residence times (the screws' and the charger's records are
-  // every rank's)
+  // every rank's) and the settled bed's own spheres (rs_slot's tracers.csv and maps)
   analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
   ChosenTimes chosen(o.snapshot_times, o.average_window, field);
   analysis::ResidenceTime residence;
-  // the settled bed's own spheres followed by id (rs_slot's tracers.csv and maps), on rank 0
   analysis::Tracers tracers({true, true, false});
   const TracerRegions tracer_regions(g, o.diameter);
-  std::uint64_t tracers_bytes = 0;  // of tracers.csv at the checkpoint
-  bool mark_tracers = false;        // a checkpoint of a build before the tracers: mark its bed
+  SlotRun run{{}, field, chosen, residence, tracers};  // what rs_slot shares
+  SlotRun::State& rs = run.state;
+  bool handed_over = false;  // restarted from a checkpoint of rs_slot
   parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
   const bool restarted = !o.checkpoints.restart.empty();
   if (!restarted) {
@@ -83,26 +81,12 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
       examples::check_run_options(r, o.run_options, "rs_slot_ranks",
                                   "--threads, --progress-seconds, --balance-every, the checkpoint options and the "
                                   "number of ranks");
-      auto in = r.section("app:rs_slot_ranks");
-      in.get(rs);
-      vtk.load(in);
-      field.load(in);
-      in.finish();
-      auto rt = r.section("app:rs_slot_ranks:residence");
-      residence.load(rt);
-      rt.finish();
-      if (!chosen.empty()) {
-        auto ct = r.section("app:rs_slot_ranks:times");
-        chosen.load(ct);
-        ct.finish();
-      }
-      if (r.has("app:rs_slot_ranks:tracers")) {
-        auto ts = r.section("app:rs_slot_ranks:tracers");
-        tracers.load(ts);
-        ts.get(tracers_bytes);
-        ts.finish();
-      } else {
-        mark_tracers = rs.phase == 1;
+      run.load(r, [&](auto& in) { vtk.load(in); });
+      handed_over = !r.has("app:rs_slot_ranks");
+      if (!handed_over) {
+        auto in = r.section("app:rs_slot_ranks");
+        in.get(own);
+        in.finish();
       }
     });
   }
@@ -113,6 +97,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     if (restarted)
       std::cout << "rs_slot_ranks: restarted from " << o.checkpoints.restart << " at step " << dom.local().step_count()
                 << ", t = " << dom.local().time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+    if (handed_over)
+      std::cout << "rs_slot_ranks: the checkpoint is rs_slot's: the study, the averaging windows, fields.csv, "
+                   "tracers.csv, the residence times and the VTK series go on; totals.csv begins at this time\n";
     std::cout << "rs_slot_ranks: " << poured << " spheres of " << o.diameter * 1e3 << " mm on " << world.size()
               << " ranks, slot " << g.width << " m x " << g.height << " m, gas "
               << (gas_on ? "on (replicated mesh)" : "off") << ", balancer every " << balance_every << " steps\n"
@@ -121,7 +108,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const std::vector<std::string> totals_extra = {"discharged_mass_kg", "imbalance"};
   parallel::TotalsCsv<Model, MpiComm> totals(
       dom, out + "totals.csv", totals_extra,
-      restarted ? std::optional<io::CsvWriter::Resume>(io::CsvWriter::Resume{rs.totals_bytes}) : std::nullopt);
+      own.totals_bytes ? std::optional<io::CsvWriter::Resume>(io::CsvWriter::Resume{own.totals_bytes}) : std::nullopt);
   const std::vector<std::string> fields_header = fields_csv_header();
   std::optional<io::CsvWriter> fields_csv;  // rank 0; begins with the discharge
   auto open_fields_csv = [&] {
@@ -132,16 +119,9 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   std::optional<io::CsvWriter> tracers_csv;  // rank 0; begins with the discharge too
   auto open_tracers_csv = [&] {
     if (!root) return;
-    if (tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
-    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{tracers_bytes});
+    if (rs.tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
+    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{rs.tracers_bytes});
   };
-  if (mark_tracers) {
-    const auto all = dom.gather_store();  // collective
-    if (root) {
-      tracers.mark(all, dom.local().time());
-      std::cout << "rs_slot_ranks: the checkpoint holds no tracers: its bed is marked at its time\n";
-    }
-  }
   if (rs.phase == 1) {
     open_fields_csv();
     open_tracers_csv();
@@ -167,19 +147,13 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const std::string checkpoint_path = o.checkpoints.file(out);
   auto write_checkpoint = [&] {  // collective
     const auto w0 = std::chrono::steady_clock::now();
-    rs.totals_bytes = totals.bytes();
+    own.totals_bytes = totals.bytes();
     rs.fields_bytes = fields_csv ? fields_csv->bytes() : 0;
+    rs.tracers_bytes = tracers_csv ? tracers_csv->bytes() : 0;
     const std::size_t bytes = study.save(checkpoint_path, [&](io::CheckpointWriter& w) {  // rank 0
       examples::save_run_options(w, o.run_options);
-      auto& s = w.section("app:rs_slot_ranks");
-      s.put(rs);
-      vtk.save(s);
-      field.save(s);
-      residence.save(w.section("app:rs_slot_ranks:residence"));
-      if (!chosen.empty()) chosen.save(w.section("app:rs_slot_ranks:times"));
-      auto& ts = w.section("app:rs_slot_ranks:tracers");
-      tracers.save(ts);
-      ts.put(static_cast<std::uint64_t>(tracers_csv ? tracers_csv->bytes() : 0));
+      run.save(w, [&](auto& s) { vtk.save(s); });
+      w.section("app:rs_slot_ranks").put(own);
     });
     policy.written(dom.local().time(), dom.local().step_count());
     return std::to_string(bytes / 1024) + " KiB in " +
@@ -215,7 +189,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   if (rs.phase == 0) {
     study.settle(
         [&] {
-          if (++rs.samples % 20 == 0) progress("settle");
+          if (++own.samples % 20 == 0) progress("settle");
         },
         stop_now);
     if (world.max(stop.requested() ? 1.0 : 0.0) > 0) return stopped();
@@ -367,9 +341,10 @@ int main(int argc, char** argv) {
                  "go on from a checkpoint of this program, on any number of ranks, with the same options (all but "
                  "--threads, --progress-seconds, --balance-every and the checkpoint options are checked against the "
                  "ones it was written with): the study, gas, screws, charger, the averaging windows, the residence "
-                 "times, the VTK series and totals.csv and fields.csv (cut back to the checkpoint) all continue as if "
-                 "the run had not stopped; on SIGINT, SIGTERM or SIGUSR1 the run writes a checkpoint and stops "
-                 "(send mpirun SIGUSR1: it passes that on to every rank)");
+                 "times, the tracers, the VTK series and totals.csv, fields.csv and tracers.csv (cut back to the "
+                 "checkpoint) all continue as if the run had not stopped; on SIGINT, SIGTERM or SIGUSR1 the run "
+                 "writes a checkpoint and stops (send mpirun SIGUSR1: it passes that on to every rank). A checkpoint "
+                 "of rs_slot is taken over too: all of that but totals.csv, which begins at the restart");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -180,6 +180,66 @@ class ChosenTimes {
   std::vector<analysis::SlabField> fields_;
 };
 
+/// What both slot drivers (rs_slot, rs_slot_ranks) keep of a run beyond the study, in checkpoint
+/// sections of one layout, so that each restarts the other's checkpoints: a run moves between a
+/// cluster's ranks and one machine. Sections: "app:slot_run" (the state below, the VTK series as
+/// the driver writes them, the averaging window), "app:slot_run:residence", "app:slot_run:times"
+/// (with --snapshot-times), "app:slot_run:tracers". A driver's own extras (rs_slot: the height
+/// bands, history.csv; rs_slot_ranks: totals.csv) go in a section of its own name; restarted by
+/// the other driver, those begin again at the restart. Values known on rank 0 only (phi, the
+/// byte counts) are rank 0's.
+struct SlotRun {
+  struct State {
+    std::int32_t phase = 0;   // 0: settling, 1: discharging
+    std::int32_t window = 0;  // back-to-back field windows written
+    double phi = 0, t0 = 0, next_window = 0, next_snapshot = 0;
+    std::uint64_t particles_start = 0, discharge_from = 0, fields_bytes = 0, tracers_bytes = 0;
+  };
+  static_assert(sizeof(State) == 2 * 4 + 4 * 8 + 4 * 8, "SlotRun::State has padding bytes");
+
+  State state;
+  analysis::SlabField& field;
+  ChosenTimes& chosen;
+  analysis::ResidenceTime& residence;
+  analysis::Tracers& tracers;
+
+  /// `series(out)` writes the VTK series into the section (the layout of
+  /// parallel::DomainOutput::save: two frame counts, then the particle and the gas io::VtkSeries).
+  template <class Series>
+  void save(io::CheckpointWriter& w, Series&& series) const {
+    auto& s = w.section("app:slot_run");
+    s.put(state);
+    series(s);
+    field.save(s);
+    residence.save(w.section("app:slot_run:residence"));
+    if (!chosen.empty()) chosen.save(w.section("app:slot_run:times"));
+    tracers.save(w.section("app:slot_run:tracers"));
+  }
+  /// Throws ParameterError("restart") for a checkpoint of a build before the shared sections.
+  template <class Series>
+  void load(const io::CheckpointReader& r, Series&& series) {
+    if (!r.has("app:slot_run"))
+      throw ParameterError("restart", "--restart " + r.path() + ": a checkpoint of an older build of the slot "
+                                      "drivers (no section 'app:slot_run'); this build cannot go on from it");
+    auto in = r.section("app:slot_run");
+    in.get(state);
+    series(in);
+    field.load(in);
+    in.finish();
+    auto rt = r.section("app:slot_run:residence");
+    residence.load(rt);
+    rt.finish();
+    if (!chosen.empty()) {
+      auto ct = r.section("app:slot_run:times");
+      chosen.load(ct);
+      ct.finish();
+    }
+    auto ts = r.section("app:slot_run:tracers");
+    tracers.load(ts);
+    ts.finish();
+  }
+};
+
 /// The residence times at the end of a run: residence.csv (every stay that ended in the screws)
 /// and residence_times.png (a histogram per cohort); returns the summary line. `turnover`: the
 /// bed's mass over the set rate, a plug flow's residence time, s.
