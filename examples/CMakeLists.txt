@@ -116,9 +116,13 @@ if(BURDEN_BUILD_TESTS)
     if(NOT name STREQUAL "rs_slot")
       set(_args "${_args}|--rates|4.518,5.0")
     endif()
+    set(_extend "")
+    if(name STREQUAL "rs_slot")  # --discharge-time may grow on restart
+      set(_extend "--discharge-time|0.3")
+    endif()
     add_test(NAME "example: ${name} tiny restart"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/${name}_restart
-                     "-DARGS=${_args}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
+                     "-DARGS=${_args}" "-DEXTEND=${_extend}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
     set_tests_properties("example: ${name} tiny restart" PROPERTIES LABELS "example;slow" TIMEOUT 300)
   endforeach()
   # rs_slot_ranks on 2 ranks, then from its checkpoint again on 2 and on 1: the same to round-off, not

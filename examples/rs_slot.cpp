@@ -43,6 +43,11 @@ using namespace burden;
 
 using namespace rs_slot_setup;
 
+// the options a restart may change: how the run goes, and how long it goes on (rs_slot_ranks: also
+// --balance-every)
+const char* const free_on_restart =
+    "--threads, --progress-seconds, --discharge-time (a run goes on longer) and the checkpoint options";
+
 template <class Model>
 int run(const Options& o) {
   constexpr bool gas_on = Solver<Model>::has_gas;
@@ -85,7 +90,7 @@ int run(const Options& o) {
     study.pour();
   } else {
     io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
-      examples::check_run_options(r, o.run_options, "rs_slot");
+      examples::check_run_options(r, o.run_options, "rs_slot", free_on_restart);
       run.load(r, [&](auto& in) {  // the VTK series, as rs_slot_ranks writes them too
         std::uint64_t frames = 0, gas_frames = 0;
         in.get(frames, gas_frames);
@@ -417,14 +422,14 @@ int main(int argc, char** argv) {
   CLI::App app{"rs_slot: gas-solid flow in the COREX reduction-shaft slot model (thesis ch. 4)"};
   add_options(app, o);
   examples::add_checkpoint_options(app, o.checkpoints,
-                 "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with): the "
+                 "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds, --discharge-time and the checkpoint options are checked against the ones it was written with; a longer --discharge-time extends the run as if it had been set from the start): the "
                  "solver, gas, screws, charger, the height bands, the averaging windows, the residence times, the "
                  "tracers, the VTK series and history.csv, fields.csv and tracers.csv (cut back to the checkpoint) all "
                  "continue as if the run had not stopped; on SIGINT or SIGTERM the run writes a checkpoint and stops. "
                  "A checkpoint of rs_slot_ranks is taken over too: all of that but the height bands and history.csv, "
                  "which begin at the restart");
   CLI11_PARSE(app, argc, argv);
-  o.run_options = examples::run_options(app);
+  o.run_options = examples::run_options(app, {"--discharge-time"});
   try {
     apply_preset(o);
     return o.gas == "on" ? run<SlotGas>(o) : run<SlotDem>(o);

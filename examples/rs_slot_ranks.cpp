@@ -79,8 +79,8 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   } else {
     study.load(o.checkpoints.restart, [&](const io::CheckpointReader& r) {  // every rank
       examples::check_run_options(r, o.run_options, "rs_slot_ranks",
-                                  "--threads, --progress-seconds, --balance-every, the checkpoint options and the "
-                                  "number of ranks");
+                                  "--threads, --progress-seconds, --balance-every, --discharge-time (a run goes on "
+                                  "longer), the checkpoint options and the number of ranks");
       run.load(r, [&](auto& in) { vtk.load(in); });
       handed_over = !r.has("app:rs_slot_ranks");
       if (!handed_over) {
@@ -339,7 +339,7 @@ int main(int argc, char** argv) {
   app.add_option("--balance-every", balance_every, "steps between moves of the cuts (0: never)")->capture_default_str();
   examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, on any number of ranks, with the same options (all but "
-                 "--threads, --progress-seconds, --balance-every and the checkpoint options are checked against the "
+                 "--threads, --progress-seconds, --balance-every, --discharge-time and the checkpoint options are checked against the "
                  "ones it was written with): the study, gas, screws, charger, the averaging windows, the residence "
                  "times, the tracers, the VTK series and totals.csv, fields.csv and tracers.csv (cut back to the "
                  "checkpoint) all continue as if the run had not stopped; on SIGINT, SIGTERM or SIGUSR1 the run "
@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return world.rank() == 0 ? app.exit(e) : (e.get_exit_code());
   }
-  o.run_options = examples::run_options(app, {"--balance-every"});
+  o.run_options = examples::run_options(app, {"--balance-every", "--discharge-time"});
   try {
     apply_preset(o);
     return o.gas == "on" ? run<SlotGas>(o, world, balance_every) : run<SlotDem>(o, world, balance_every);

@@ -84,13 +84,13 @@ void apply_preset(Options& o) {
   if (o.average_window < 0) o.average_window = thesis ? 20.0 : tiny ? 0.25 : 2.0;
   require("discharge-time", o.discharge_time, Range::positive(), "s");
   require("average-window", o.average_window, Range::positive(), "s");
-  if (o.snapshot_times.empty()) {  // the preset's times, those within the discharge
+  // times past the discharge are kept, not written: their windows fill up to the run's end, so a
+  // restart with a longer --discharge-time writes them as a run that long from the start would
+  if (o.snapshot_times.empty()) {
     if (thesis) o.snapshot_times = {55.0, 368.0};
     if (tiny) o.snapshot_times = {0.2, 0.5};  // CI: one window clipped at the discharge's start, one at its end
-    std::erase_if(o.snapshot_times, [&](double t) { return t > o.discharge_time; });
   }
-  for (double t : o.snapshot_times)
-    require("snapshot-times", t, Range::left_open(0.0, o.discharge_time), "s of discharge");
+  for (double t : o.snapshot_times) require("snapshot-times", t, Range::positive(), "s of discharge");
   std::sort(o.snapshot_times.begin(), o.snapshot_times.end());
   o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
 }
@@ -438,7 +438,8 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--average-window", o.average_window, "simulated seconds per averaged solid field (default from the preset)");
   app.add_option("--snapshot-times", o.snapshot_times,
                  "seconds of discharge at which to write a snapshot and the fields averaged over the --average-window "
-                 "before it, as *_at_<T>s files, comma-separated (default: thesis 55,368; quick none)")
+                 "before it, as *_at_<T>s files, comma-separated (default: thesis 55,368; quick none); a time past the "
+                 "--discharge-time is not written unless a restart extends the run to it")
       ->delimiter(',');
   app.add_option("--bands", o.bands, "colour bands by initial height")->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->capture_default_str();
