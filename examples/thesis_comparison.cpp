@@ -282,13 +282,14 @@ struct Md {
 };
 
 /// The settled bed's own spheres by start region (tracers.csv of rs_slot / rs_slot_ranks), for the
-/// runs that wrote one: a table of the last row per region and ch4_tracers.png, the share still
-/// within one diameter of its start against time, per run, on the floor between the tips.
+/// runs that wrote one: a table of the last row per region, and ch4_tracers.png, the share of the
+/// floor's spheres (the lowest 5 d) still in the bed against time, between the tips and above the
+/// two screws (both sides together), per run: a deadman keeps its spheres, a swept floor loses them.
 void chapter4_tracers(const std::vector<SlotRun>& runs, const fs::path& out, Md& md) {
   const char* regions[] = {"floor_between_tips", "floor_above_left_screw", "floor_above_right_screw", "all"};
   io::LinePlot plot(760, 460);
-  plot.title("settled floor between the tips: spheres still within one diameter").x_label("time since discharge start (s)")
-      .y_label("share of its spheres").y_range(0, 1.05);
+  plot.title("the settled floor's spheres still in the bed").x_label("time since discharge start (s)")
+      .y_label("share of the floor's spheres").y_range(0, 1.05);
   bool any = false;
   for (const SlotRun& r : runs) {
     const fs::path path = fs::path(r.dir) / "tracers.csv";
@@ -296,30 +297,43 @@ void chapter4_tracers(const std::vector<SlotRun>& runs, const fs::path& out, Md&
     const io::CsvTable t = read_run_csv(path.string());
     const auto region = t.strings("region");
     const auto time = t.numbers("discharge_s"), marked = t.numbers("marked"), still = t.numbers("still_share"),
-               left = t.numbers("left_share"), p50 = t.numbers("displacement_p50_m");
+               left = t.numbers("left_share"), p50 = t.numbers("displacement_p50_m"), n_left = t.numbers("left");
     if (!any)
       md << "The settled bed's own spheres by start region (tracers.csv: still = within one diameter of the start "
             "in x-y, left = discharged; last row):\n\n| run | after (s) | region | spheres | still | left | median "
             "displacement of the rest (m) |\n|---|---|---|---|---|---|---|\n";
     any = true;
+    std::map<double, std::array<double, 2>> screws;  // time -> (left, marked) over both screws
+    std::vector<double> x, y;                          // between the tips
     for (const char* name : regions) {
-      std::vector<double> x, y;
       std::size_t last = region.size();
-      for (std::size_t k = 0; k < region.size(); ++k)
-        if (region[k] == name) {
+      for (std::size_t k = 0; k < region.size(); ++k) {
+        if (region[k] != name) continue;
+        last = k;
+        if (std::string(name) == "floor_between_tips") {
           x.push_back(time[k]);
-          y.push_back(still[k]);
-          last = k;
+          y.push_back(1 - left[k]);
+        } else if (std::string(name) != "all") {
+          screws[time[k]][0] += n_left[k];
+          screws[time[k]][1] += marked[k];
         }
+      }
       if (last == region.size()) continue;
       md << "| " << r.label << " | " << num(time[last], 4) << " | " << name << " | " << num(marked[last], 5) << " | "
          << pct(still[last]) << " % | " << pct(left[last]) << " % | " << num(p50[last], 3) << " |\n";
-      if (std::string(name) == "floor_between_tips") plot.add(r.label, x, y, io::Style::line_and_markers);
     }
+    plot.add(r.label + ": between the tips", x, y, io::Style::line_and_markers);
+    std::vector<double> xs, ys;
+    for (const auto& [tk, lm] : screws) {
+      xs.push_back(tk);
+      ys.push_back(lm[1] > 0 ? 1 - lm[0] / lm[1] : nan);
+    }
+    plot.add(r.label + ": above the screws", xs, ys, io::Style::line_and_markers);
   }
   if (!any) return;
   plot.write((out / "ch4_tracers.png").string());
-  md << "\nFigure: `ch4_tracers.png`.\n\n";
+  md << "\nFigure: `ch4_tracers.png` (the floor's spheres still in the bed, between the tips and above the "
+        "screws).\n\n";
 }
 
 void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fraction, const fs::path& out, Md& md) {
