@@ -123,19 +123,15 @@ int run(const Options& o) {
             << "\nrs_slot: " << solver.time_step_report().str() << "\n";
 
   io::write_walls_vtp(out + "walls.vtp", solver.walls(), solver.settings().box);
-  io::CsvWriter history = own.history_bytes == 0
-                              ? io::CsvWriter(out + "history.csv", history_header)
-                              : io::CsvWriter(out + "history.csv", history_header, io::CsvWriter::Resume{own.history_bytes});
+  io::CsvWriter history(out + "history.csv", history_header, io::CsvWriter::resume_from(own.history_bytes));
   // fields.csv begins with the discharge
   std::optional<io::CsvWriter> fields_csv;
   auto open_fields_csv = [&] {
-    if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
-    else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
+    fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::resume_from(rs.fields_bytes));
   };
   std::optional<io::CsvWriter> tracers_csv;  // tracers.csv, from the discharge's start too
   auto open_tracers_csv = [&] {
-    if (rs.tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
-    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{rs.tracers_bytes});
+    tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::resume_from(rs.tracers_bytes));
   };
   if (rs.phase == 1) {
     open_fields_csv();

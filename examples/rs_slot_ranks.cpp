@@ -108,19 +108,17 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   const std::vector<std::string> totals_extra = {"discharged_mass_kg", "imbalance"};
   parallel::TotalsCsv<Model, MpiComm> totals(
       dom, out + "totals.csv", totals_extra,
-      own.totals_bytes ? std::optional<io::CsvWriter::Resume>(io::CsvWriter::Resume{own.totals_bytes}) : std::nullopt);
+      io::CsvWriter::resume_from(own.totals_bytes));
   const std::vector<std::string> fields_header = fields_csv_header();
   std::optional<io::CsvWriter> fields_csv;  // rank 0; begins with the discharge
   auto open_fields_csv = [&] {
     if (!root) return;
-    if (rs.fields_bytes == 0) fields_csv.emplace(out + "fields.csv", fields_header);
-    else fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::Resume{rs.fields_bytes});
+    fields_csv.emplace(out + "fields.csv", fields_header, io::CsvWriter::resume_from(rs.fields_bytes));
   };
   std::optional<io::CsvWriter> tracers_csv;  // rank 0; begins with the discharge too
   auto open_tracers_csv = [&] {
     if (!root) return;
-    if (rs.tracers_bytes == 0) tracers_csv.emplace(out + "tracers.csv", TracerRegions::header());
-    else tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::Resume{rs.tracers_bytes});
+    tracers_csv.emplace(out + "tracers.csv", TracerRegions::header(), io::CsvWriter::resume_from(rs.tracers_bytes));
   };
   if (rs.phase == 1) {
     open_fields_csv();
@@ -264,18 +262,22 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     const double t = dom.local().time();
     if (root) residence.leave_all(removed, t);
     const std::uint64_t k = dom.local().step_count() - rs.discharge_from;
-    if (k % sample_every == 0) {
-      const auto all = dom.gather_store();  // collective
+    // the store gathered on rank 0 (collective) at most once a step: a sample and a window's end
+    // (which, at a window of whole samples, fall on the same step) share it
+    const bool sample = k % sample_every == 0, window_end = t >= rs.next_window - 0.5 * o.dt;
+    std::optional<decltype(dom.gather_store())> all;
+    if (sample || window_end) all.emplace(dom.gather_store());
+    if (sample) {
       if (root) {
-        field.add(all);
-        chosen.sample(t - t0, all, o.dt);
+        field.add(*all);
+        chosen.sample(t - t0, *all, o.dt);
       }
       if (k % (20 * sample_every) == 0) progress("discharge");
     }
-    if (t >= rs.next_window - 0.5 * o.dt) {
+    if (window_end) {
       write_fields();
       field.reset();
-      tracer_rows(dom.gather_store());  // collective
+      tracer_rows(*all);
       rs.next_window += o.average_window;
     }
     if (t >= rs.next_snapshot - 0.5 * o.dt) {

@@ -110,8 +110,7 @@ class Tracers {
   /// distance, m, within which a present particle counts as still. Throws ParameterError for a
   /// negative or non-finite still distance.
   Summary summary(double still, const Region* region = nullptr) const {
-    require("tracers.still", still, Range::non_negative(), "m");
-    require("tracers.still", still, Range::finite(), "m");
+    check_still(still);
     std::vector<double> d;
     Summary s;
     for (std::size_t k = 0; k < id_.size(); ++k) {
@@ -124,13 +123,14 @@ class Tracers {
 
   /// Summaries by start position over an nx x ny grid of [lo.x, hi.x] x [lo.y, hi.y] (the slab
   /// seen along z, as SlabField), row by row from lo (cell (i, j) at index j * nx + i); marked
-  /// particles that started outside it are left out. Throws ParameterError for an empty grid.
+  /// particles that started outside it are left out. Throws ParameterError for an empty grid or
+  /// a still distance as summary() does.
   std::vector<Cell> map(int nx, int ny, Vec3 lo, Vec3 hi, double still) const {
     require("tracers.map nx", nx, Range::closed(1, 1 << 20));
     require("tracers.map ny", ny, Range::closed(1, 1 << 20));
     require("tracers.map hi.x", hi.x, Range::open(lo.x, INFINITY), "m");
     require("tracers.map hi.y", hi.y, Range::open(lo.y, INFINITY), "m");
-    require("tracers.still", still, Range::non_negative(), "m");
+    check_still(still);
     const double dx = (hi.x - lo.x) / nx, dy = (hi.y - lo.y) / ny;
     std::vector<std::vector<std::size_t>> members(std::size_t(nx) * std::size_t(ny));
     for (std::size_t k = 0; k < id_.size(); ++k) {
@@ -194,6 +194,10 @@ class Tracers {
 
  private:
   static double nan() noexcept { return std::numeric_limits<double>::quiet_NaN(); }
+  static void check_still(double still) {
+    require("tracers.still", still, Range::non_negative(), "m");
+    require("tracers.still", still, Range::finite(), "m");
+  }
   void tally(std::size_t k, double still, Summary& s, std::vector<double>& d) const {
     ++s.marked;
     if (left(k)) {

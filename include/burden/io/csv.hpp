@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -49,6 +50,13 @@ class CsvWriter {
     std::filesystem::resize_file(path, resume.bytes);
     f_.open(path, std::ios::app);
     if (!f_) throw std::runtime_error("burden::io::CsvWriter: cannot open '" + path + "' for writing");
+  }
+  /// A new file without `resume`, the checkpointed run's with it.
+  CsvWriter(const std::string& path, std::vector<std::string> header, std::optional<Resume> resume)
+      : CsvWriter(resume ? CsvWriter(path, std::move(header), *resume) : CsvWriter(path, std::move(header))) {}
+  /// A checkpoint's byte count as a Resume: 0 (the file was not begun then) is a new file.
+  static std::optional<Resume> resume_from(std::uintmax_t bytes) {
+    return bytes ? std::optional<Resume>(Resume{bytes}) : std::nullopt;
   }
   /// Bytes written so far (flushed): what a checkpoint records to resume the file.
   std::uintmax_t bytes() {

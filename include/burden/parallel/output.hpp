@@ -160,9 +160,7 @@ class RootCsv {
           std::optional<io::CsvWriter::Resume> resume = {})
       : comm_(comm) {
     detail::collective(comm_, [&] {
-      if (comm_.rank() != 0) return;
-      if (resume) csv_.emplace(path, std::move(header), *resume);
-      else csv_.emplace(path, std::move(header));
+      if (comm_.rank() == 0) csv_.emplace(path, std::move(header), resume);
     });
   }
   /// One row of numbers (collective: rank 0 writes it).
