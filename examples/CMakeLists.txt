@@ -93,8 +93,10 @@ if(BURDEN_BUILD_TESTS)
   add_test(NAME "example: thesis_comparison on the tiny outputs"
            COMMAND thesis_comparison --slot ${_ex}/rs_slot=tiny --slot ${_ex}/rs_slot=again --ch5 ${_ex}/discharge_rate
                    --ch6 ${_ex}/burden_distribution --last-windows 1 --out ${_ex}/thesis_comparison)
+  # a run against itself: no difference, the gas field's shape measured (not nan) from its gas file
   set_tests_properties("example: thesis_comparison on the tiny outputs" PROPERTIES LABELS "example;slow" TIMEOUT 120
-                       FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution")
+                       FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution"
+                       PASS_REGULAR_EXPRESSION "\\| again \\| 0 \\| 0 \\| 100\\.0 % \\| [^|]+ \\| 0 / 0 \\|")
 
   # The thesis presets are too long for CI; their scenes are built and poured here (a second each,
   # a dozen steps): the ch. 6 central-coal pour once did not fit its domain, found only by a long run.

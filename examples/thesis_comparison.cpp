@@ -14,7 +14,9 @@
 //   the upper bed (30-80 % of the bed's height);
 // - the flow zones' places (zone maps from analysis::FlowZones against the measured plug speed);
 // - gas velocity's effect: relative difference of the solid velocity fields and mean difference
-//   of the solid fraction between runs, beside the same measure within one run (its noise);
+//   of the solid fraction between runs, beside the same measure within one run (its noise); the
+//   gas field's shape: each run's last gas field over its own RMS, their relative difference and
+//   the median angle between them;
 // - heating: the bed temperature against time and height, the end temperature against the
 //   discharge rate (a least-squares line and its R^2);
 // - burden distribution: the central band's solid fraction and temperature against the rest,
@@ -40,6 +42,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -273,7 +276,46 @@ struct SlotRun {
   FieldSeries f;
   io::CsvTable history;
   double t0 = 0;  // discharge start
+  // the last gas file's superficial velocity (m/s) and its open cells; empty without gas
+  std::vector<Vec3> gas_u;
+  std::vector<char> gas_open;
 };
+
+/// How far two runs' gas fields differ in shape, whatever their strength: each superficial
+/// velocity over its own RMS over the cells open in both; ||a' - b'|| / ||b'||, and the median
+/// angle between a and b where both flow (speed above 1 % of the RMS). nan without gas in both.
+struct GasShape {
+  double difference = nan, median_angle_deg = nan;
+};
+GasShape gas_shape_difference(const SlotRun& a, const SlotRun& b) {
+  GasShape s;
+  if (a.gas_u.empty() || a.gas_u.size() != b.gas_u.size()) return s;
+  auto open = [&](std::size_t c) { return a.gas_open[c] && b.gas_open[c]; };
+  double ra = 0, rb = 0;
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < a.gas_u.size(); ++c)
+    if (open(c)) {
+      ra += dot(a.gas_u[c], a.gas_u[c]);
+      rb += dot(b.gas_u[c], b.gas_u[c]);
+      ++n;
+    }
+  if (!(n > 0 && ra > 0 && rb > 0)) return s;
+  ra = std::sqrt(ra / double(n));
+  rb = std::sqrt(rb / double(n));
+  double num2 = 0, den2 = 0;
+  std::vector<double> angles;
+  for (std::size_t c = 0; c < a.gas_u.size(); ++c) {
+    if (!open(c)) continue;
+    const Vec3 ua = a.gas_u[c] * (1 / ra), ub = b.gas_u[c] * (1 / rb);
+    num2 += dot(ua - ub, ua - ub);
+    den2 += dot(ub, ub);
+    const double na = norm(ua), nb = norm(ub);
+    if (na > 0.01 && nb > 0.01) angles.push_back(std::acos(std::clamp(dot(ua, ub) / (na * nb), -1.0, 1.0)) * 180 / std::numbers::pi);
+  }
+  s.difference = std::sqrt(num2 / den2);
+  if (!angles.empty()) s.median_angle_deg = median(angles);
+  return s;
+}
 
 struct Md {
   std::ostringstream s;
@@ -486,10 +528,13 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
       const auto& open = v.values("open_fraction");
       std::vector<Vec3> gu(v.size());
       std::vector<double> gs(v.size());
+      r.gas_open.assign(v.size(), 0);
       for (std::size_t c = 0; c < v.size(); ++c) {
         gu[c] = {us[3 * c], us[3 * c + 1], 0.0};
+        r.gas_open[c] = open[c] > 0;
         gs[c] = open[c] > 0 ? std::hypot(us[3 * c], us[3 * c + 1]) : nan;
       }
+      r.gas_u = gu;
       st = small_map(r.label + ": gas superficial velocity", gg.y_max - gg.y_min);
       st.label = "m/s";
       st.vmin = std::nullopt;
@@ -524,8 +569,9 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
   if (runs.size() > 1) {
     md << "Effect of the gas, each run against " << runs[0].label << " (final fields; beside it the same measure "
           "between a run's last two averages, i.e. its own noise):\n\n"
-       << "| run | solid velocity difference | solid fraction difference (mean abs) | same zone | own noise: velocity / solid fraction |\n"
-       << "|---|---|---|---|---|\n";
+       << "| run | solid velocity difference | solid fraction difference (mean abs) | same zone | own noise: velocity / "
+          "solid fraction | gas field shape: difference / median angle (deg) |\n"
+       << "|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const analysis::FlowZones &z0 = final_zones[0], &zk = final_zones[k];
       std::size_t same = 0, full = 0;
@@ -537,9 +583,13 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
       md << "| " << runs[k].label << " | " << num(relative_difference(finals[k], finals[0]), 2) << " | "
          << num(solid_fraction_difference(finals[k], finals[0]), 2) << " | " << pct(full ? double(same) / double(full) : nan)
          << " % | " << num(relative_difference(previous[k], finals[k]), 2) << " / "
-         << num(solid_fraction_difference(previous[k], finals[k]), 2) << " |\n";
+         << num(solid_fraction_difference(previous[k], finals[k]), 2) << " | ";
+      const GasShape gs = gas_shape_difference(runs[k], runs[0]);
+      md << num(gs.difference, 2) << " / " << num(gs.median_angle_deg, 2) << " |\n";
     }
-    md << "\n";
+    md << "\nGas field shape: the last gas file of each run (gas_*.vti, by name), each superficial velocity over "
+          "its own RMS over the open cells, ||a - b|| / ||b||; the angle between the two velocities, median over "
+          "the cells where both flow.\n\n";
   }
   // how firm the zone map is: the same field against thresholds halved and doubled
   md << "How firm the zones are (shares of the bed's cells, stagnant/quasi-stagnant/plug/funnel, with the "
