@@ -44,6 +44,7 @@
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -391,6 +392,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
   std::vector<Window> finals, previous;
   std::vector<analysis::FlowZones> final_zones;  // each run's, against its plug speed
   std::vector<double> plug_speeds;
+  std::set<std::size_t> used_windows;  // --last-windows, at most half a run's windows
   double set_rate_any = nan;
   for (SlotRun& r : runs) {
     const FieldSeries& f = r.f;
@@ -435,6 +437,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
     steady.add(r.label, wt, ch, io::Style::line_and_markers);
     // final field, zones against the measured plug speed
     const std::size_t k = std::min<std::size_t>(std::size_t(last_windows), nw / 2 == 0 ? 1 : nw / 2);
+    used_windows.insert(k);
     const Window fin = average(f, nw - k, nw);
     finals.push_back(fin);
     previous.push_back(nw >= 2 * k ? average(f, nw - 2 * k, nw - k) : fin);
@@ -564,8 +567,12 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
         "bed's height; stagnant within the central half and below a third of it; quasi-stagnant above the screws (x "
         "within " << screw_fraction
      << " of the width from a wall) in the lower half; funnel within 0.15 of the width of a screw tip in the lower "
-        "half. Zones from the mean of the last " << last_windows
-     << " windows against the measured plug speed (mass-weighted descent at 55-80 % of the bed's height).\n\n";
+        "half. Zones from the mean of the last ";
+  for (auto it = used_windows.begin(); it != used_windows.end(); ++it)
+    md << (it == used_windows.begin() ? "" : " or ") << *it;
+  md << " window(s) (--last-windows " << last_windows
+     << ", at most half a run's) against the measured plug speed (mass-weighted descent at 55-80 % of the bed's "
+        "height); the same windows make the final fields below, and the ones before them their noise.\n\n";
   if (runs.size() > 1) {
     md << "Effect of the gas, each run against " << runs[0].label << " (final fields; beside it the same measure "
           "between a run's last two averages, i.e. its own noise):\n\n"
