@@ -84,3 +84,30 @@ TEST_CASE("csv: read_csv reads back what CsvWriter wrote, quoted fields included
   CHECK_THROWS_WITH(t.column("missing"), Catch::Contains("no column 'missing'"));
   CHECK_THROWS_AS(burden::io::read_csv((dir / "absent.csv").string()), std::runtime_error);
 }
+
+TEST_CASE("csv: a checkpointed run's file resumes at the checkpoint's bytes; 0 bytes is a new file", "[io][csv]") {
+  using burden::io::CsvWriter;
+  const auto dir = burden_test::scratch_dir("csv_resume");
+  const auto path = (dir / "r.csv").string();
+  std::uintmax_t at_checkpoint = 0;
+  {
+    CsvWriter w(path, {"t", "x"});
+    w.row(1, 10);
+    at_checkpoint = w.bytes();
+    w.row(2, 20);  // written after the checkpoint: dropped on resume
+  }
+  {
+    CsvWriter w(path, {"t", "x"}, CsvWriter::resume_from(at_checkpoint));
+    CHECK(w.bytes() == at_checkpoint);
+    w.row(2, 21);
+  }
+  CHECK(lines(burden_test::read_all(path)) == std::vector<std::string>{"t,x", "1,10", "2,21"});
+  // a checkpoint taken before the file was begun: a new file, header only
+  { CsvWriter w(path, {"t", "x"}, CsvWriter::resume_from(0)); }
+  CHECK(lines(burden_test::read_all(path)) == std::vector<std::string>{"t,x"});
+  // a file shorter than the checkpoint says (another run's, or cut): refused, naming both sizes
+  CHECK_THROWS_WITH(CsvWriter(path, {"t", "x"}, CsvWriter::resume_from(1000)),
+                    Catch::Contains("cannot resume") && Catch::Contains("holds 4 bytes, the checkpoint 1000"));
+  CHECK_THROWS_WITH(CsvWriter((dir / "absent.csv").string(), {"t"}, CsvWriter::resume_from(3)),
+                    Catch::Contains("holds nothing"));
+}
