@@ -277,9 +277,8 @@ struct SlotRun {
   FieldSeries f;
   io::CsvTable history;
   double t0 = 0;  // discharge start
-  // the last gas file's superficial velocity (m/s) and its open cells; empty without gas
+  // the last gas file's superficial velocity (m/s), nan in closed cells; empty without gas
   std::vector<Vec3> gas_u;
-  std::vector<char> gas_open;
 };
 
 /// How far two runs' gas fields differ in shape, whatever their strength: each superficial
@@ -291,7 +290,7 @@ struct GasShape {
 GasShape gas_shape_difference(const SlotRun& a, const SlotRun& b) {
   GasShape s;
   if (a.gas_u.empty() || a.gas_u.size() != b.gas_u.size()) return s;
-  auto open = [&](std::size_t c) { return a.gas_open[c] && b.gas_open[c]; };
+  auto open = [&](std::size_t c) { return isfinite(a.gas_u[c]) && isfinite(b.gas_u[c]); };
   double ra = 0, rb = 0;
   std::size_t n = 0;
   for (std::size_t c = 0; c < a.gas_u.size(); ++c)
@@ -311,7 +310,8 @@ GasShape gas_shape_difference(const SlotRun& a, const SlotRun& b) {
     num2 += dot(ua - ub, ua - ub);
     den2 += dot(ub, ub);
     const double na = norm(ua), nb = norm(ub);
-    if (na > 0.01 && nb > 0.01) angles.push_back(std::acos(std::clamp(dot(ua, ub) / (na * nb), -1.0, 1.0)) * 180 / std::numbers::pi);
+    if (na > 0.01 && nb > 0.01)
+      angles.push_back(std::acos(std::clamp(dot(ua, ub) / (na * nb), -1.0, 1.0)) * 180 / std::numbers::pi);
   }
   s.difference = std::sqrt(num2 / den2);
   if (!angles.empty()) s.median_angle_deg = median(angles);
@@ -531,13 +531,12 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
       const auto& open = v.values("open_fraction");
       std::vector<Vec3> gu(v.size());
       std::vector<double> gs(v.size());
-      r.gas_open.assign(v.size(), 0);
+      r.gas_u.assign(v.size(), {nan, nan, nan});
       for (std::size_t c = 0; c < v.size(); ++c) {
         gu[c] = {us[3 * c], us[3 * c + 1], 0.0};
-        r.gas_open[c] = open[c] > 0;
+        if (open[c] > 0) r.gas_u[c] = gu[c];
         gs[c] = open[c] > 0 ? std::hypot(us[3 * c], us[3 * c + 1]) : nan;
       }
-      r.gas_u = gu;
       st = small_map(r.label + ": gas superficial velocity", gg.y_max - gg.y_min);
       st.label = "m/s";
       st.vmin = std::nullopt;
