@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "../core/error.hpp"
 #include "../core/material.hpp"
 #include "geometry.hpp"
 #include "tangential.hpp"
@@ -39,5 +40,74 @@ struct ConstantRolling {
     if (mag * g.dt * g.inv_inertia > w) return (-1.0 / (g.dt * g.inv_inertia)) * g.w_rel;
     return (-mag / w) * g.w_rel;
   }};
+
+/// The rolling spring's torque on i (EpsdRolling), N m, kept per contact in the contact plane.
+/// Seen from j the relative rotation and the torque both point the other way.
+struct RollingSpringHistory {
+  Vec3 torque;
+  constexpr RollingSpringHistory flipped() const noexcept { return {-torque}; }
+};
+
+/// Elastic-plastic spring-dashpot rolling resistance (Ai, Chen, Rotter & Ooi 2011, "model C"; as
+/// LIGGGHTS's `epsd2`): a spring on the relative rolling rotation, capped at the same limit as the
+/// thesis's constant torque, with a dashpot while the spring is not fully mobilised:
+///   M_k <- M_k - k_r w_r dt,   |M_k| <= mu_r |f_en|,   k_r = 2.25 mu_r^2 k_n,  k_n = |f_en| / delta_n,
+///   M_d = -eta_r 2 sqrt(I_r k_r) w_r  while |M_k| < mu_r |f_en|  (0 once mobilised),
+/// w_r = the part of omega_i - omega_j in the contact plane (twist about n is left free), and
+/// I_r = 1 / (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2)), the spheres' inertia about their contact
+/// points (Ai et al.), = 3.5 / (1/I_i + 1/I_j) for solid spheres. Rolling, it gives the constant
+/// torque's mu_r |f_en|; at rest it holds a load below that on the spring. ConstantRolling only
+/// brakes: under a steady torque T below its limit a sphere creeps at w = T dt / I (tested).
+/// Stability: a sphere spinning in place on the spring (its centre held by its neighbours) rings at
+/// sqrt(k_r / I); against the normal contact's sqrt(k_n / m_ij) that is 2.4 mu_r / R for two equal
+/// spheres (and for a sphere on a wall), so mu_r above ~0.4 R could outrun a step chosen for the normal law: a spring stiffer
+/// than the step resolves (sqrt(k_r / I) dt > 0.5) is softened to 0.5, which keeps the limit torque,
+/// and so a heap's strength, as set.
+struct EpsdRolling {
+  static constexpr std::string_view name = "epsd_rolling";
+  using History = RollingSpringHistory;
+  double damping_ratio = 0.3;  ///< eta_r, of critical (Ai et al.'s choice)
+  double stiffness_factor = 2.25;  ///< k_r / (mu_r^2 k_n) (Ai et al.; Iwashita & Oda 1998's form)
+
+  struct Pair {
+    double mu_r;  ///< m
+    double eta, factor;
+  };
+  Pair pair(const MaterialPair& m) const {
+    require("EpsdRolling.damping_ratio", damping_ratio, Range::closed(0.0, 1.0));
+    require("EpsdRolling.stiffness_factor", stiffness_factor, Range::positive());
+    return {m.rolling, damping_ratio, stiffness_factor};
+  }
+  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
+    if (p.mu_r == 0.0 || g.overlap <= 0.0) {
+      h.torque = {};
+      return {};
+    }
+    const Vec3 w_r = g.w_rel - dot(g.w_rel, g.n) * g.n;
+    // the stored torque lies in last step's contact plane: turn it into this one, keeping its size
+    Vec3 m = h.torque;
+    const double mn = dot(m, g.n);
+    if (mn != 0.0) {
+      const double len2 = norm2(m);
+      m -= mn * g.n;
+      const double proj2 = norm2(m);
+      if (proj2 > 0.0) m *= std::sqrt(len2 / proj2);
+    }
+    double k_r = p.factor * p.mu_r * p.mu_r * nf.elastic / g.overlap;
+    const double k_cap = 0.25 / (g.inv_inertia * g.dt * g.dt);  // spinning in place: w dt = 0.5
+    if (k_r > k_cap) k_r = k_cap;
+    m -= (k_r * g.dt) * w_r;
+    const double m_max = p.mu_r * nf.elastic;
+    const double m2 = norm2(m);
+    if (m2 >= m_max * m_max) {  // fully mobilised: rolls on at the limit, no dashpot
+      if (m2 > 0.0) m *= m_max / std::sqrt(m2);
+      h.torque = m;
+      return m;
+    }
+    h.torque = m;
+    const double i_r = 3.5 / g.inv_inertia;  // solid spheres: I + m R^2 = 3.5 I
+    return m - (p.eta * 2.0 * std::sqrt(i_r * k_r)) * w_r;
+  }
+};
 
 }  // namespace burden::contact
