@@ -5,6 +5,7 @@
 
 #include <burden/burden.hpp>
 
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -75,8 +76,8 @@ void run_slot(benchmark::State& state) {  // tangential and rolling: take the no
   for (const auto& g : b.g) nf.push_back(hz(pn, g));
   for (auto _ : state)
     for (std::size_t k = 0; k < b.g.size(); ++k) {
-      typename Law::History h{};
-      if constexpr (!std::is_empty_v<typename Law::History>) h = b.h[k];
+      typename Law::History h{};  // a rolling spring starts unloaded: its elastic branch, with the dashpot
+      if constexpr (std::is_same_v<typename Law::History, TangentialHistory>) h = b.h[k];
       benchmark::DoNotOptimize(law(p, b.g[k], nf[k], h));
       benchmark::DoNotOptimize(h);
     }
@@ -118,8 +119,10 @@ void BM_Normal_LinearSpringDashpot(benchmark::State& s) { run_normal<LinearSprin
 void BM_Tangential_Thesis(benchmark::State& s) { run_slot<ThesisTangential>(s); }
 void BM_Tangential_Mindlin(benchmark::State& s) { run_slot<MindlinTangential>(s); }
 void BM_Rolling_Constant(benchmark::State& s) { run_slot<ConstantRolling>(s); }
+void BM_Rolling_Epsd(benchmark::State& s) { run_slot<EpsdRolling>(s); }
 void BM_Cohesion_SimplifiedJKR(benchmark::State& s) { run_cohesion<SimplifiedJKR>(s); }
 void BM_Composed_ThesisLaw(benchmark::State& s) { run_composed<ThesisLaw>(s); }
+void BM_Composed_ThesisEpsd(benchmark::State& s) { run_composed<Law<HertzDamped, ThesisTangential, EpsdRolling>>(s); }
 void BM_Composed_HertzMindlinRollingSJKR(benchmark::State& s) {
   run_composed<Law<HertzDamped, MindlinTangential, ConstantRolling, SimplifiedJKR>>(s);
 }
@@ -128,8 +131,10 @@ BENCHMARK(BM_Normal_LinearSpringDashpot);
 BENCHMARK(BM_Tangential_Thesis);
 BENCHMARK(BM_Tangential_Mindlin);
 BENCHMARK(BM_Rolling_Constant);
+BENCHMARK(BM_Rolling_Epsd);
 BENCHMARK(BM_Cohesion_SimplifiedJKR);
 BENCHMARK(BM_Composed_ThesisLaw);
+BENCHMARK(BM_Composed_ThesisEpsd);
 BENCHMARK(BM_Composed_HertzMindlinRollingSJKR);
 
 }  // namespace

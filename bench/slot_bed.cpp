@@ -27,6 +27,10 @@ struct HertzOnly {
 struct HertzMindlin {
   using contact = contact::Law<contact::HertzDamped, contact::MindlinTangential, contact::ConstantRolling>;
 };
+/// The thesis's law with the rolling spring (rs_slot --rolling-law epsd): 24 more history bytes a pair.
+struct ThesisEpsd {
+  using contact = contact::Law<contact::HertzDamped, contact::ThesisTangential, contact::EpsdRolling>;
+};
 
 bench::BedSpec spec() { return bench::spec_from_environment(); }
 
@@ -93,6 +97,7 @@ void BM_SlotBed(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_SlotBed, Thesis)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_SlotBed, Thesis)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_SlotBed, ThesisEpsd)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_SlotBed, HertzOnly)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_SlotBed, HertzMindlin)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

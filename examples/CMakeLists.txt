@@ -127,6 +127,16 @@ if(BURDEN_BUILD_TESTS)
                      "-DARGS=${_args}" "-DEXTEND=${_extend}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
     set_tests_properties("example: ${name} tiny restart" PROPERTIES LABELS "example;slow" TIMEOUT 300)
   endforeach()
+  # the spring-dashpot rolling law keeps a torque per contact: its checkpoint must restart the same
+  add_test(NAME "example: rs_slot tiny restart, epsd rolling"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rs_slot> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_epsd_restart
+                   "-DARGS=--preset|tiny|--threads|1|--progress-seconds|30|--checkpoint-every|2000steps|--rolling-law|epsd"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
+  set_tests_properties("example: rs_slot tiny restart, epsd rolling" PROPERTIES LABELS "example;slow" TIMEOUT 300)
+  add_test(NAME "example: rs_slot refuses an unknown rolling law"
+           COMMAND rs_slot --preset tiny --rolling-law spring --out ${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_bad_law)
+  set_tests_properties("example: rs_slot refuses an unknown rolling law" PROPERTIES LABELS "example" TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "parameter 'rolling-law' = 'spring' is not known; allowed: constant, epsd")
   # rs_slot_ranks on 2 ranks, then from its checkpoint again on 2 and on 1: the same to round-off, not
   # bit for bit (docs/scaling.md), but for the load imbalance (the balancer's turns follow the
   # list rebuilds, which a restart moves)
@@ -145,13 +155,20 @@ if(BURDEN_BUILD_TESTS)
     # and back; what both write must agree with the uninterrupted run (run_handover_test.cmake)
     set(_common "fields.csv|fields_at_*.csv|residence.csv|tracers.csv|tracer_map.csv")
     set(_hand "--preset|tiny|--threads|1|--progress-seconds|30|--checkpoint-every|2000steps")
-    foreach(dir serial_to_ranks ranks_to_serial)
-      if(dir STREQUAL "serial_to_ranks")
+    foreach(dir serial_to_ranks ranks_to_serial serial_to_ranks_epsd)
+      set(_args_dir "${_hand}")
+      if(dir STREQUAL "serial_to_ranks_epsd")  # the rolling springs' torques cross the ranks too
+        set(_args_dir "${_hand}|--rolling-law|epsd")
+      endif()
+      if(dir MATCHES "^serial_to_ranks")
         set(_first rs_slot)
         set(_second rs_slot_ranks)
         set(_l1 "")
         set(_l2 "${_launch}")
         set(_name "example: rs_slot tiny taken over by rs_slot_ranks on 2 ranks")
+        if(dir STREQUAL "serial_to_ranks_epsd")
+          set(_name "${_name}, epsd rolling")
+        endif()
       else()
         set(_first rs_slot_ranks)
         set(_second rs_slot)
@@ -162,7 +179,7 @@ if(BURDEN_BUILD_TESTS)
       add_test(NAME "${_name}"
                COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_l1}" "-DLAUNCH_OTHER=${_l2}" -DEXE=$<TARGET_FILE:${_first}>
                        -DEXE_OTHER=$<TARGET_FILE:${_second}> -DCHECK=$<TARGET_FILE:check_example_outputs> -DREL=1e-9
-                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/handover_${dir} "-DARGS=${_hand}"
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/handover_${dir} "-DARGS=${_args_dir}"
                        "-DCOMMON=${_common}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_handover_test.cmake)
       set_tests_properties("${_name}" PROPERTIES LABELS "example;slow;mpi" TIMEOUT 300 PROCESSORS 2
         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")

@@ -428,7 +428,9 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--discharge-time"});
   try {
     apply_preset(o);
-    return o.gas == "on" ? run<SlotGas>(o) : run<SlotDem>(o);
+    const bool epsd = o.rolling_law == "epsd", gas = o.gas == "on";
+    if (epsd) return gas ? run<SlotGas<contact::EpsdRolling>>(o) : run<SlotDem<contact::EpsdRolling>>(o);
+    return gas ? run<SlotGas<>>(o) : run<SlotDem<>>(o);
   } catch (const std::exception& e) {
     std::cerr << "rs_slot: error: " << e.what() << "\n";
     return 1;

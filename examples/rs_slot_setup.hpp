@@ -24,16 +24,24 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace rs_slot_setup {
 using namespace burden;
 
+/// The models, by rolling law (--rolling-law): the thesis's constant torque, or the spring-dashpot
+/// that holds a heap at rest (contact::EpsdRolling). Each is its own solver type.
+template <class Rolling>
+using SlotLaw = contact::Law<contact::HertzDamped, contact::ThesisTangential, Rolling>;
+static_assert(std::is_same_v<SlotLaw<contact::ConstantRolling>, contact::ThesisLaw>);
+template <class Rolling = contact::ConstantRolling>
 struct SlotDem {
-  using contact = contact::ThesisLaw;
+  using contact = SlotLaw<Rolling>;
 };
+template <class Rolling = contact::ConstantRolling>
 struct SlotGas {
-  using contact = contact::ThesisLaw;
+  using contact = SlotLaw<Rolling>;
   using drag = drag::DiFelice;
   using grid = fluid::Cartesian<2>;
 };
@@ -44,6 +52,7 @@ struct Options {
   std::size_t particles = 0;    // 0: from the preset
   double diameter = 0.06, density = 2500, youngs = 1e7, poisson = 0.3, friction = 0.3, restitution = 0.8;
   double rolling = 1e-3, wall_friction = 0.3;
+  std::string rolling_law = "constant";
   double dt = 7.5e-5;
   double width = 0, height = 0, screw = 0, opening = 0, taper = 0;
   double rate = -1;             // kg/s; < 0: from the preset
@@ -68,6 +77,8 @@ void apply_preset(Options& o) {
     throw ParameterError("preset", "parameter 'preset' = '" + o.preset + "' is not known; allowed: quick, thesis, tiny");
   if (o.gas != "on" && o.gas != "off")
     throw ParameterError("gas", "parameter 'gas' = '" + o.gas + "' is not known; allowed: on, off");
+  if (o.rolling_law != "constant" && o.rolling_law != "epsd")
+    throw ParameterError("rolling-law", "parameter 'rolling-law' = '" + o.rolling_law + "' is not known; allowed: constant, epsd");
   // quick: half the slot's width and height, a quarter of the particles, the same physics;
   // tiny (CI, seconds): 300 spheres in a 0.75 m x 1.2 m slot, 0.6 s of settling, 0.5 s of discharge
   if (o.particles == 0) o.particles = thesis ? 25000 : tiny ? 300 : 6000;
@@ -418,6 +429,10 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--friction", o.friction, "particle-particle sliding friction")->capture_default_str();
   app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->capture_default_str();
   app.add_option("--rolling-friction", o.rolling, "rolling friction mu_r, m (a lever arm; not in the thesis)")->capture_default_str();
+  app.add_option("--rolling-law", o.rolling_law,
+                 "constant (the thesis's torque mu_r |f_n| against the relative spin: it brakes, and a sphere under a "
+                 "steady load below it creeps at w = T dt / I) or epsd (a rolling spring with that limit and a dashpot, "
+                 "Ai et al. 2011: a heap holds at rest)")->capture_default_str();
   app.add_option("--restitution", o.restitution, "coefficient of restitution")->capture_default_str();
   app.add_option("--dt", o.dt, "time step, s")->capture_default_str();
   app.add_option("--width", o.width, "slot width, m (default from the preset)");
