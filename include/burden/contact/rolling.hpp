@@ -60,9 +60,9 @@ struct RollingSpringHistory {
 /// brakes: under a steady torque T below its limit a sphere creeps at w = T dt / I (tested).
 /// Stability: a sphere spinning in place on the spring (its centre held by its neighbours) rings at
 /// sqrt(k_r / I); against the normal contact's sqrt(k_n / m_ij) that is 2.4 mu_r / R for two equal
-/// spheres (and for a sphere on a wall), so mu_r above ~0.4 R could outrun a step chosen for the normal law: a spring stiffer
-/// than the step resolves (sqrt(k_r / I) dt > 0.5) is softened to 0.5, which keeps the limit torque,
-/// and so a heap's strength, as set.
+/// spheres (and for a sphere on a wall), so mu_r above ~0.4 R could outrun a step chosen for the
+/// normal law: a spring stiffer than the step resolves (sqrt(k_r / I) dt > 0.5) is softened to 0.5,
+/// which keeps the limit torque, and so a heap's strength, as set.
 struct EpsdRolling {
   static constexpr std::string_view name = "epsd_rolling";
   using History = RollingSpringHistory;
