@@ -105,11 +105,18 @@ void run_composed(benchmark::State& state) {
   const Law law{};
   const auto p = law.pair(thesis_pair());
   Batch b = batch();
-  std::vector<typename Law::History> hist(b.g.size());
+  std::vector<typename Law::History> start(b.g.size());
   if constexpr (Law::has_history)
-    for (std::size_t k = 0; k < b.g.size(); ++k) hist[k].tangential = b.h[k];
-  for (auto _ : state)
+    for (std::size_t k = 0; k < b.g.size(); ++k) start[k].tangential = b.h[k];
+  // every iteration from the same histories: carried over, they would drift (springs loading,
+  // sliding, reaching their caps) and the figure with them, by the iteration count
+  std::vector<typename Law::History> hist = start;
+  for (auto _ : state) {
+    state.PauseTiming();
+    hist = start;
+    state.ResumeTiming();
     for (std::size_t k = 0; k < b.g.size(); ++k) benchmark::DoNotOptimize(law(p, b.g[k], hist[k]));
+  }
   state.counters["ns_per_contact"] = benchmark::Counter(static_cast<double>(state.iterations() * b.g.size()) * 1e-9,
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
