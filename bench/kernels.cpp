@@ -110,7 +110,7 @@ void run_composed(benchmark::State& state) {
     for (std::size_t k = 0; k < b.g.size(); ++k) start[k].tangential = b.h[k];
   // every iteration from the same histories: carried over, they would drift (springs loading,
   // sliding, reaching their caps) and the figure with them, by the iteration count
-  std::vector<typename Law::History> hist = start;
+  std::vector<typename Law::History> hist;
   for (auto _ : state) {
     state.PauseTiming();
     hist = start;

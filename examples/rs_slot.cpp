@@ -428,9 +428,7 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--discharge-time"});
   try {
     apply_preset(o);
-    const bool epsd = o.rolling_law == "epsd", gas = o.gas == "on";
-    if (epsd) return gas ? run<SlotGas<contact::EpsdRolling>>(o) : run<SlotDem<contact::EpsdRolling>>(o);
-    return gas ? run<SlotGas<>>(o) : run<SlotDem<>>(o);
+    return with_slot_model(o, [&]<class Model>() { return run<Model>(o); });
   } catch (const std::exception& e) {
     std::cerr << "rs_slot: error: " << e.what() << "\n";
     return 1;

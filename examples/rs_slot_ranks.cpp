@@ -355,11 +355,7 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--balance-every", "--discharge-time"});
   try {
     apply_preset(o);
-    const bool epsd = o.rolling_law == "epsd", gas = o.gas == "on";
-    if (epsd)
-      return gas ? run<SlotGas<contact::EpsdRolling>>(o, world, balance_every)
-                 : run<SlotDem<contact::EpsdRolling>>(o, world, balance_every);
-    return gas ? run<SlotGas<>>(o, world, balance_every) : run<SlotDem<>>(o, world, balance_every);
+    return with_slot_model(o, [&]<class Model>() { return run<Model>(o, world, balance_every); });
   } catch (const std::exception& e) {
     std::cerr << "rs_slot_ranks (rank " << world.rank() << "): error: " << e.what() << "\n";
     MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks may wait in a collective call

@@ -106,6 +106,17 @@ void apply_preset(Options& o) {
   o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
 }
 
+/// Calls run.template operator()<Model>() with the model the options ask for (--gas, --rolling-law):
+/// each a solver type of its own, chosen once here for both drivers.
+template <class Run>
+int with_slot_model(const Options& o, Run&& run) {
+  const bool gas = o.gas == "on";
+  if (o.rolling_law == "epsd")
+    return gas ? run.template operator()<SlotGas<contact::EpsdRolling>>()
+               : run.template operator()<SlotDem<contact::EpsdRolling>>();
+  return gas ? run.template operator()<SlotGas<>>() : run.template operator()<SlotDem<>>();
+}
+
 /// fields.csv's columns (and fields_at_<T>s.csv's): the window's end, SlabField's, the flow zone.
 inline std::vector<std::string> fields_csv_header() {
   auto h = analysis::SlabField::csv_header();

@@ -84,15 +84,9 @@ struct EpsdRolling {
       return {};
     }
     const Vec3 w_r = g.w_rel - dot(g.w_rel, g.n) * g.n;
-    // the stored torque lies in last step's contact plane: turn it into this one, keeping its size
-    Vec3 m = h.torque;
-    const double mn = dot(m, g.n);
-    if (mn != 0.0) {
-      const double len2 = norm2(m);
-      m -= mn * g.n;
-      const double proj2 = norm2(m);
-      if (proj2 > 0.0) m *= std::sqrt(len2 / proj2);
-    }
+    // the stored torque lies in last step's contact plane: turn it into this one, keeping its
+    // size at every turn (the study runs of docs/thesis-comparison.md were made so)
+    Vec3 m = detail::turn_into_plane(h.torque, g.n, 0.0);
     double k_r = p.factor * p.mu_r * p.mu_r * nf.elastic / g.overlap;
     const double k_cap = 0.25 / (g.inv_inertia * g.dt * g.dt);  // spinning in place: w dt = 0.5
     if (k_r > k_cap) k_r = k_cap;

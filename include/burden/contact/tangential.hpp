@@ -29,22 +29,28 @@ struct TangentialHistory {
 };
 
 namespace detail {
-/// Add this step's slip and turn the stored displacement into the current tangent plane,
-/// keeping its length (the contact plane rotates as the pair rolls over each other).
-BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
-  const double dn = dot(d, g.n);
+/// Turn a vector stored in last step's contact plane (a history: a displacement, a torque) into
+/// the plane normal to n, keeping its length where the plane turned by more than sqrt(min_turn2)
+/// rad: below that, projecting shortens it by under min_turn2 / 2, and the sqrt is saved.
+BURDEN_INLINE Vec3 turn_into_plane(Vec3 d, const Vec3& n, double min_turn2) noexcept {
+  const double dn = dot(d, n);
   if (dn != 0.0) {
     const double len2 = norm2(d);
-    d -= dn * g.n;
-    // The contact plane turns by a tiny angle theta per step, and projecting shortens the
-    // displacement by theta^2/2: restore the length only where that exceeds 5e-11 (theta > 1e-5),
-    // which keeps the length to 1e-7 over a 2,000-step contact at the cost of a rare sqrt.
-    if (dn * dn > 1e-10 * len2) {
+    d -= dn * n;
+    if (dn * dn > min_turn2 * len2) {
       const double proj2 = norm2(d);
       if (proj2 > 0.0) d *= std::sqrt(len2 / proj2);
     }
   }
-  return d + g.dt * g.v_t;
+  return d;
+}
+
+/// Add this step's slip and turn the stored displacement into the current tangent plane,
+/// keeping its length (the contact plane rotates as the pair rolls over each other). The plane
+/// turns by a tiny angle per step: restoring the length only past 1e-5 rad (a shortening of
+/// 5e-11) keeps it to 1e-7 over a 2,000-step contact at the cost of a rare sqrt.
+BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
+  return turn_into_plane(d, g.n, 1e-10) + g.dt * g.v_t;
 }
 }  // namespace detail
 
