@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/accuracy.hpp>
+#include <burden/analysis/approach.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
@@ -974,6 +975,25 @@ inline void write_summary_csv(const std::string& path, const std::vector<CaseRes
   }
 }
 
+/// Where the case's bed temperature was heading: analysis::fit_approach on its curve over the
+/// last two thirds of the hot gas, so that a case stopped before its steady state says so.
+inline std::string steady_summary(const CaseResult& c) {
+  std::ostringstream s;
+  s << "    steady bed temperature (T_inf - A exp(-t / tau), fitted from a third of the hot gas on): ";
+  try {
+    const analysis::Approach a = analysis::fit_approach(c.t_gas, c.T_mean, std::max(0.0, c.t_gas.back() / 3));
+    s << io::format_number(a.final_value - kelvin, 4) << " +- " << io::format_number(a.uncertainty, 2) << " C, tau "
+      << io::format_number(a.time_constant, 3) << " s, " << io::format_number(a.remaining(), 3) << " K still to rise ("
+      << io::format_number(a.drift, 2) << " K/s at the end): "
+      << (a.determined ? "reached within the run's scatter or its time constant"
+                       : "NOT reached: the run ended on a ramp, T_inf is an extrapolation; run longer")
+      << "\n";
+  } catch (const ParameterError& e) {
+    s << "not fitted (" << e.what() << ")\n";
+  }
+  return s.str();
+}
+
 /// The human summary of one case.
 inline std::string case_summary(const CaseResult& c) {
   std::ostringstream s;
@@ -1011,6 +1031,7 @@ inline std::string case_summary(const CaseResult& c) {
     << io::format_number(100 * h.collisional / tot, 3) << ", particle-fluid-particle "
     << io::format_number(100 * h.pfp / tot, 3) << "), radiation " << io::format_number(h.radiation * MJ, 4) << " MJ ("
     << io::format_number(100 * h.radiation / tot, 3) << " %)\n"
+    << steady_summary(c)
     << "    run time " << io::format_number(c.wall_s, 4) << " s, "
     << io::format_number(c.particle_steps / std::max(c.wall_s, 1e-9), 3) << " particle-steps/s\n";
   return s.str();

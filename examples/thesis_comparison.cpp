@@ -18,7 +18,9 @@
 //   gas field's shape: each run's last gas field over its own RMS, their relative difference and
 //   the median angle between them;
 // - heating: the bed temperature against time and height, the end temperature against the
-//   discharge rate (a least-squares line and its R^2);
+//   discharge rate (a least-squares line and its R^2); the steady bed temperature of each case
+//   (analysis::fit_approach on the curve from --steady-from on: T_inf - A exp(-t / tau), with
+//   its uncertainty and whether the run came near enough to it), and T_inf against the rate;
 // - burden distribution: the central band's solid fraction and temperature against the rest,
 //   and the HER shares by mechanism;
 // - the deadman without a mesh (tracers.csv, where a run wrote one): the share of the settled
@@ -26,6 +28,7 @@
 //   still within one diameter of their start, or have been discharged, against time.
 #include <CLI/CLI.hpp>
 
+#include <burden/analysis/approach.hpp>
 #include <burden/analysis/field_output.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/csv.hpp>
@@ -727,7 +730,57 @@ void band_means(const FieldSeries& f, const Window& w, double band, double lo, d
   T = sm > 0 ? smT / sm : nan;
 }
 
-void chapter5(const std::vector<std::string>& dirs, const fs::path& out, Md& md) {
+/// The steady bed temperature of each case, fitted to its curve from `from` s of hot gas on (0:
+/// from a third of the case's own end), and, where every case has one, T_inf against the rate:
+/// a line, and each rate's residual beside its own uncertainty (linear if they are within it).
+void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md) {
+  std::vector<double> rates, t_inf, u;
+  bool all = true;
+  md << "Steady bed temperature (analysis::fit_approach: T_inf - A exp(-t / tau) fitted to each curve from "
+     << (from > 0 ? num(from, 3) + " s" : std::string("a third of its end")) << " on; uncertainty: twice the fit's "
+        "standard error plus the change of T_inf when only the later half is fitted; 'reached' where tau is "
+        "within the fitted window or what is left is within the curve's scatter):\n\n"
+     << "| case | rate (kg/s) | fitted from (s) | T at the end (C) | T_inf (C) | tau (s) | still to rise (K) | "
+        "rising at the end (K/s) | reached |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const HeatCase& h : cases) {
+    const double f = from > 0 ? from : h.t.back() / 3;
+    try {
+      const analysis::Approach a = analysis::fit_approach(h.t, h.T, f);
+      md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4) << " | "
+         << num(a.final_value, 4) << " +- " << num(a.uncertainty, 2) << " | " << num(a.time_constant, 3) << " | "
+         << num(a.remaining(), 3) << " | " << num(a.drift, 2) << " | " << (a.determined ? "yes" : "**no**") << " |\n";
+      all = all && a.determined;
+      rates.push_back(h.rate);
+      t_inf.push_back(a.final_value);
+      u.push_back(a.uncertainty);
+    } catch (const ParameterError& e) {
+      md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4)
+         << " | not fitted: " << e.what() << " | | | | |\n";
+      all = false;
+    }
+  }
+  md << "\n";
+  if (rates.size() < 2) return;
+  double a, b, r2;
+  fit_line(rates, t_inf, a, b, r2);
+  md << "T_inf against the rate" << (all ? "" : " (not every case reached its steady state: an extrapolation)")
+     << ": T_inf = " << num(a, 4) << " C " << (b < 0 ? "- " : "+ ") << num(std::abs(b), 3) << " C per kg/s"
+     << (rates.size() > 2 ? ", R^2 " + num(r2, 3) : "") << ".";
+  if (rates.size() > 2) {
+    int within = 0;
+    md << " Residuals about the line (K, against each T_inf's uncertainty):";
+    for (std::size_t k = 0; k < rates.size(); ++k) {
+      const double r = t_inf[k] - (a + b * rates[k]);
+      within += std::abs(r) <= u[k];
+      md << (k ? "," : "") << " " << num(r, 2) << " (+- " << num(u[k], 2) << ")";
+    }
+    md << "; " << within << " of " << rates.size() << " within their uncertainty: "
+       << (within == int(rates.size()) ? "linear within what the runs can tell" : "not linear within it") << ".";
+  }
+  md << "\n\n";
+}
+
+void chapter5(const std::vector<std::string>& dirs, double steady_from, const fs::path& out, Md& md) {
   md << "## Chapter 5: discharge rate and heating (discharge_rate)\n\n";
   std::vector<HeatCase> cases = read_heat_cases(dirs);
   // the thesis's order, highest rate first, whichever folders the cases came from
@@ -781,8 +834,9 @@ void chapter5(const std::vector<std::string>& dirs, const fs::path& out, Md& md)
     fit_line(rates, at_tc, a, b, r2);
     md << "Temperature at " << num(tc, 3) << " s against the rate: T = " << num(a, 4) << " C " << (b < 0 ? "- " : "+ ")
        << num(std::abs(b), 3) << " C per kg/s (" << cases.size() << " rates" << (cases.size() > 2 ? ", R^2 " + num(r2, 3) : "")
-       << ")" << (b < 0 ? ": the lower rate gives the hotter bed" : ": NOT hotter at the lower rate") << ".\n";
+       << ")" << (b < 0 ? ": the lower rate gives the hotter bed" : ": NOT hotter at the lower rate") << ".\n\n";
   }
+  steady_temperatures(cases, steady_from, md);
   if (with_field.size() >= 2) {
     double dphi = 0;
     for (std::size_t k = 1; k < with_field.size(); ++k)
@@ -870,9 +924,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> ch5, ch6;
   std::string out = "thesis_comparison_out";
   int last_windows = 3;
-  double screw_fraction = 0.3, band_share = 0.201;
+  double screw_fraction = 0.3, band_share = 0.201, steady_from = 0.0;
   app.add_option("--slot", slots, "an rs_slot output folder and its label, DIR=LABEL (repeat; the first is the reference)");
   app.add_option("--ch5", ch5, "discharge_rate output folders (repeat: their cases are compared together)");
+  app.add_option("--steady-from", steady_from,
+                 "time of hot gas (s) from which each ch. 5 curve is fitted for its steady temperature (0: a third "
+                 "of the case's own end)")
+      ->check(CLI::Range(0.0, 1e9));
   app.add_option("--ch6", ch6, "burden_distribution output folders (repeat: their cases are compared together)");
   app.add_option("--band-share", band_share,
                  "central band's share of the width for ch. 6 (default 0.201: the coal's share of the burden's volume "
@@ -901,7 +959,7 @@ int main(int argc, char** argv) {
       }
       chapter4(runs, last_windows, screw_fraction, out, md);
     }
-    if (!ch5.empty()) chapter5(ch5, out, md);
+    if (!ch5.empty()) chapter5(ch5, steady_from, out, md);
     if (!ch6.empty()) chapter6(ch6, band_share, out, md);
     std::ofstream((fs::path(out) / "comparison.md").string()) << md.s.str();
     std::cout << md.s.str();
