@@ -23,6 +23,8 @@
 //   its uncertainty and whether the run came near enough to it), and T_inf against the rate;
 // - burden distribution: the central band's solid fraction and temperature against the rest,
 //   and the HER shares by mechanism;
+// - whether the floor's centre is dying: its cells' speed over the plug's, block by block of
+//   --last-windows windows through the whole run, with a line through it;
 // - the deadman without a mesh (tracers.csv, where a run wrote one): the share of the settled
 //   bed's spheres that started on the floor between the screw tips (and above each screw) and are
 //   still within one diameter of their start, or have been discharged, against time.
@@ -382,6 +384,71 @@ void chapter4_tracers(const std::vector<SlotRun>& runs, const fs::path& out, Md&
         "screws).\n\n";
 }
 
+/// Does the centre of the floor slow down into a deadman? Per block of `block` consecutive
+/// averaging windows from the discharge's start: the floor row's cells at the centre (|x - W/2| <
+/// max(W / 20, dx): the two cells between the tips in the 3 m slot), the mass-weighted mean of
+/// their speeds and their solid fraction, against the block's plug speed; the zone bounds of
+/// analysis::ZoneCriteria (stagnant 0.05, quasi-stagnant 0.3 of the plug) beside them; and a line
+/// through speed / plug against time, whose slope says whether the centre is dying.
+void chapter4_centre_floor(const std::vector<SlotRun>& runs, int block, const fs::path& out, Md& md) {
+  io::LinePlot plot(760, 460);
+  plot.title("the floor's centre: speed over the plug's").x_label("time since discharge start (s)").y_label("speed / plug speed");
+  const analysis::ZoneCriteria zc;
+  md << "The floor's centre against time (blocks of " << block << " window(s); the floor row's cells within max(W/20, dx) "
+        "of the centre; the mass-weighted mean of their speeds):\n\n"
+     << "| run | block (s of discharge) | speed (mm/s) | sideways / down (mm/s) | solid fraction | plug (mm/s) | "
+        "speed / plug |\n|---|---|---|---|---|---|---|\n";
+  double t_max = 0;
+  for (const SlotRun& r : runs) {
+    const FieldSeries& f = r.f;
+    const double W = f.nx * f.dx, half = std::max(0.05 * W, f.dx);
+    std::vector<double> tb, ratio;
+    for (std::size_t b = 0; b + std::size_t(block) <= f.windows.size(); b += std::size_t(block)) {
+      const Window w = average(f, b, b + std::size_t(block));
+      // each cell's speed, then their mass-weighted mean: the two cells move toward opposite tips,
+      // and a mean velocity first would cancel that
+      double m = 0, phi = 0, speed = 0, side = 0, down = 0;
+      int n = 0;
+      for (int i = 0; i < f.nx; ++i) {
+        const std::size_t c = std::size_t(i);  // row j = 0
+        if (std::abs((i + 0.5) * f.dx - 0.5 * W) >= half || !(w.mass[c] > 0) || !std::isfinite(w.u[c].x)) continue;
+        m += w.mass[c];
+        speed += w.mass[c] * std::hypot(w.u[c].x, w.u[c].y);
+        side += w.mass[c] * std::abs(w.u[c].x);
+        down -= w.mass[c] * w.u[c].y;
+        phi += w.phi[c];
+        ++n;
+      }
+      if (!(m > 0)) continue;
+      speed /= m;
+      const double plug = plug_speed(f, w);
+      const double start = b ? f.windows[b - 1].end : r.t0;  // the first window opens with the discharge
+      const double t0 = std::max(0.0, std::round(1e6 * (start - r.t0)) / 1e6), t1 = w.end - r.t0;
+      tb.push_back(0.5 * (t0 + t1));
+      ratio.push_back(speed / plug);
+      md << "| " << r.label << " | " << num(t0, 3) << "-" << num(t1, 3) << " | " << num(1e3 * speed, 3) << " | "
+         << num(1e3 * side / m, 2) << " / " << num(1e3 * down / m, 2) << " | " << num(phi / n, 3) << " | "
+         << num(1e3 * plug, 3) << " | " << num(speed / plug, 2) << " |\n";
+    }
+    if (tb.empty()) continue;
+    t_max = std::max(t_max, tb.back());
+    plot.add(r.label, tb, ratio, io::Style::line_and_markers);
+    if (tb.size() >= 3) {
+      double a, s, r2;
+      fit_line(tb, ratio, a, s, r2);
+      const double lo = *std::min_element(ratio.begin(), ratio.end()), hi = *std::max_element(ratio.begin(), ratio.end());
+      md << "| " << r.label << " | trend | " << num(a, 3) << (s < 0 ? " - " : " + ") << num(std::abs(100 * s), 2)
+         << " per 100 s (R^2 " << num(r2, 2) << ") | range " << num(lo, 2) << " - " << num(hi, 2) << " | | | "
+         << (hi < zc.stagnant ? "stagnant" : lo < zc.quasi_stagnant ? "at times quasi-stagnant" : "moving") << " |\n";
+    }
+  }
+  plot.add("quasi-stagnant below", {0.0, t_max}, {zc.quasi_stagnant, zc.quasi_stagnant});
+  plot.add("stagnant below", {0.0, t_max}, {zc.stagnant, zc.stagnant});
+  plot.y_range(0, 1);
+  plot.write((out / "ch4_centre_floor.png").string());
+  md << "\nFigure: `ch4_centre_floor.png`.\n\n";
+}
+
 void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fraction, const fs::path& out, Md& md) {
   md << "## Chapter 4: gas-solid flow (rs_slot)\n\n";
   io::LinePlot steady(760, 460), rate(760, 460);
@@ -619,6 +686,7 @@ void chapter4(std::vector<SlotRun>& runs, int last_windows, double screw_fractio
   }
   md << "\n";
   chapter4_tracers(runs, out, md);
+  chapter4_centre_floor(runs, last_windows, out, md);
   md << "Figures: `ch4_fields.png` (a row per run: solid velocity, zones, solid fraction, gas), `ch4_steadiness.png`, "
         "`ch4_discharge_rate.png`.\n\n";
 }
