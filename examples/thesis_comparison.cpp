@@ -806,24 +806,25 @@ void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md
   bool all = true;
   md << "Steady bed temperature (analysis::fit_approach: T_inf - A exp(-t / tau) fitted to each curve from "
      << (from > 0 ? num(from, 3) + " s" : std::string("a third of its end")) << " on; uncertainty: twice the fit's "
-        "standard error plus the change of T_inf when only the later half is fitted; 'reached' where tau is "
+        "standard error plus the change of T_inf when only the later half is fitted (at the same tau); 'reached' where tau is "
         "within the fitted window or what is left is within the curve's scatter):\n\n"
      << "| case | rate (kg/s) | fitted from (s) | T at the end (C) | T_inf (C) | tau (s) | still to rise (K) | "
-        "rising at the end (K/s) | reached |\n|---|---|---|---|---|---|---|---|---|\n";
+        "rising at the end (K/s) | scatter (K rms) | reached |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const HeatCase& h : cases) {
     const double f = from > 0 ? from : h.t.back() / 3;
     try {
       const analysis::Approach a = analysis::fit_approach(h.t, h.T, f);
       md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4) << " | "
          << num(a.final_value, 4) << " +- " << num(a.uncertainty, 2) << " | " << num(a.time_constant, 3) << " | "
-         << num(a.remaining(), 3) << " | " << num(a.drift, 2) << " | " << (a.determined ? "yes" : "**no**") << " |\n";
+         << num(a.remaining(), 3) << " | " << num(a.drift, 2) << " | " << num(a.rms_residual, 2) << " | "
+         << (a.determined ? "yes" : "**no**") << " |\n";
       all = all && a.determined;
       rates.push_back(h.rate);
       t_inf.push_back(a.final_value);
       u.push_back(a.uncertainty);
     } catch (const ParameterError& e) {
       md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4)
-         << " | not fitted: " << e.what() << " | | | | |\n";
+         << " | not fitted: " << e.what() << " | | | | | |\n";
       all = false;
     }
   }

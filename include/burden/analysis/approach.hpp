@@ -115,8 +115,8 @@ inline Approach fit_tail(const std::vector<double>& t, const std::vector<double>
 
 /// Fits the approach to the samples with t >= from. The uncertainty of v_inf is twice the fit's
 /// own standard error plus the difference between v_inf from the whole window and from its later
-/// half: the second catches what the first cannot, a record whose noise is correlated (batches of
-/// cold burden charged) or whose shape is not one exponential. Needs at least 8 samples from
+/// half alone (at the same tau): the second catches what the first cannot, a record whose noise
+/// is correlated (batches of cold burden charged) or whose tail bends away from one exponential. Needs at least 8 samples from
 /// `from` on, in increasing time, all finite.
 inline Approach fit_approach(const std::vector<double>& t, const std::vector<double>& v, double from = 0.0) {
   if (t.size() != v.size())
@@ -143,10 +143,10 @@ inline Approach fit_approach(const std::vector<double>& t, const std::vector<dou
   std::vector<double> th, vh;
   for (std::size_t k = 0; k < ts.size(); ++k)
     if (ts[k] >= mid) { th.push_back(ts[k]); vh.push_back(vs[k]); }
-  if (th.size() >= need / 2) {
-    const Approach half = detail::fit_tail(th, vh);
-    whole.uncertainty += std::abs(half.final_value - whole.final_value);
-  }
+  // The later half at the whole window's tau: a free tau there would wander to a ramp on a flat,
+  // noisy tail and extrapolate without bound; at a fixed tau the half's v_inf is a line's intercept.
+  if (th.size() >= need / 2)
+    whole.uncertainty += std::abs(detail::fit_fixed_tau(th, vh, whole.time_constant).c0 - whole.final_value);
   return whole;
 }
 
