@@ -837,13 +837,16 @@ void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md
      << (rates.size() > 2 ? ", R^2 " + num(r2, 3) : "") << ".";
   if (rates.size() > 2) {
     int within = 0;
+    double worst = 0;
     md << " Residuals about the line (K, against each T_inf's uncertainty):";
     for (std::size_t k = 0; k < rates.size(); ++k) {
       const double r = t_inf[k] - (a + b * rates[k]);
       within += std::abs(r) <= u[k];
+      worst = std::max(worst, std::abs(r) / u[k]);
       md << (k ? "," : "") << " " << num(r, 2) << " (+- " << num(u[k], 2) << ")";
     }
-    md << "; " << within << " of " << rates.size() << " within their uncertainty: "
+    md << "; " << within << " of " << rates.size() << " within their uncertainty, the largest at "
+       << num(worst, 2) << " times its own: "
        << (within == int(rates.size()) ? "linear within what the runs can tell" : "not linear within it") << ".";
   }
   md << "\n\n";

@@ -74,6 +74,32 @@ TEST_CASE("fit_approach with noise: its uncertainty covers the true steady value
   CHECK(covered >= cases - 1);
 }
 
+TEST_CASE("fit_approach with correlated scatter: batch means widen the uncertainty to cover it", "[analysis][approach]") {
+  // A plateau that wanders: Ornstein-Uhlenbeck noise of 4 K with a 40 s memory (a bed charged
+  // in batches) on 25 -> 110 C with tau 60 s, sampled every 0.5 s, fitted from 300 s to 900 s.
+  int covered = 0, cases = 0;
+  double widest = 0.0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    Record r;
+    Random rng(seed);
+    const double dt = 0.5, memory = 40.0, sigma = 4.0, a = std::exp(-dt / memory);
+    double noise = sigma * rng.normal();
+    for (double t = 0.0; t <= 900.0 + 1e-9; t += dt) {
+      r.t.push_back(t);
+      r.v.push_back(110.0 - 85.0 * std::exp(-t / 60.0) + noise);
+      noise = a * noise + sigma * std::sqrt(1 - a * a) * rng.normal();
+    }
+    const analysis::Approach fit = analysis::fit_approach(r.t, r.v, 300.0);
+    ++cases;
+    CHECK(fit.determined);
+    widest = std::max(widest, fit.uncertainty);
+    if (std::abs(fit.final_value - 110.0) <= fit.uncertainty) ++covered;
+  }
+  INFO("covered " << covered << " of " << cases << ", widest uncertainty " << widest << " K");
+  CHECK(covered >= cases - 2);
+  CHECK(widest < 6.0);  // wide enough to be honest, not so wide as to say nothing
+}
+
 TEST_CASE("fit_approach says when a record has no steady value in sight", "[analysis][approach]") {
   SECTION("a straight ramp") {
     Record r;

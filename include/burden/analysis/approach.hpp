@@ -24,7 +24,7 @@ namespace burden::analysis {
 struct Approach {
   double final_value = std::numeric_limits<double>::quiet_NaN();    ///< v_inf, the value's unit
   double uncertainty = std::numeric_limits<double>::quiet_NaN();    ///< of v_inf (fit_approach), the value's unit
-  double time_constant = std::numeric_limits<double>::quiet_NaN();  ///< tau, s
+  double time_constant = std::numeric_limits<double>::quiet_NaN();  ///< tau, s; NaN where the record is flat (no approach to fit)
   double last_value = std::numeric_limits<double>::quiet_NaN();     ///< the fitted curve at the last sample
   double drift = std::numeric_limits<double>::quiet_NaN();          ///< its slope there, the value's unit per s
   double rms_residual = std::numeric_limits<double>::quiet_NaN();   ///< of the samples about the curve
@@ -40,7 +40,7 @@ namespace detail {
 /// Least squares of v = c0 + c1 exp(-(t - t0) / tau) at a fixed tau: c0, c1, the residual sum
 /// of squares and the standard error of c0 (from the residual's variance, as if uncorrelated).
 struct FixedTauFit {
-  double c0 = 0, c1 = 0, rss = 0, se_c0 = 0;
+  double c0 = 0, c1 = 0, rss = 0, se_c0 = 0, se_c1 = 0, mean = 0, sd = 0;  ///< mean, sd: of the values
 };
 
 inline FixedTauFit fit_fixed_tau(const std::vector<double>& t, const std::vector<double>& v, double tau) {
@@ -55,12 +55,15 @@ inline FixedTauFit fit_fixed_tau(const std::vector<double>& t, const std::vector
   }
   me /= double(n);
   mv /= double(n);
-  double see = 0, sev = 0;
+  double see = 0, sev = 0, svv = 0;
   for (std::size_t k = 0; k < n; ++k) {
     see += (e[k] - me) * (e[k] - me);
     sev += (e[k] - me) * (v[k] - mv);
+    svv += (v[k] - mv) * (v[k] - mv);
   }
   FixedTauFit f;
+  f.mean = mv;
+  f.sd = n > 1 ? std::sqrt(svv / double(n - 1)) : 0.0;
   f.c1 = see > 0 ? sev / see : 0.0;
   f.c0 = mv - f.c1 * me;
   for (std::size_t k = 0; k < n; ++k) {
@@ -70,6 +73,7 @@ inline FixedTauFit fit_fixed_tau(const std::vector<double>& t, const std::vector
   // Var(c0) = sigma^2 (1/n + me^2 / see): the intercept of a centred line, read at e = 0.
   const double s2 = n > 3 ? f.rss / double(n - 3) : 0.0;
   f.se_c0 = std::sqrt(s2 * (1.0 / double(n) + (see > 0 ? me * me / see : 0.0)));
+  f.se_c1 = see > 0 ? std::sqrt(s2 / see) : 0.0;
   return f;
 }
 
@@ -95,16 +99,50 @@ inline Approach fit_tail(const std::vector<double>& t, const std::vector<double>
   }
   const double tau = std::exp(0.5 * (a + b));
   const FixedTauFit f = fit_fixed_tau(t, v, tau);
+  const std::size_t n = t.size();
+  auto residual = [&](std::size_t k, bool flat) {
+    return flat ? v[k] - f.mean : v[k] - f.c0 - f.c1 * std::exp(-(t[k] - t.front()) / tau);
+  };
+  // The standard errors assume independent residuals; a bed's temperature wanders on the time
+  // scale of its charging (minutes), so they are inflated by the batch-means factor: 8
+  // consecutive blocks of m samples, VIF = m var(block means) / var(residuals) (1 for white scatter).
+  auto inflation = [&](bool flat, double var) {
+    constexpr std::size_t blocks = 8;
+    if (n < 2 * blocks || !(var > 0)) return 1.0;
+    std::vector<double> mean(blocks, 0.0);
+    std::vector<std::size_t> count(blocks, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      mean[k * blocks / n] += residual(k, flat);
+      ++count[k * blocks / n];
+    }
+    double mm = 0;
+    for (std::size_t b = 0; b < blocks; ++b) mm += (mean[b] /= double(count[b])) / double(blocks);
+    double sb2 = 0;
+    for (double x : mean) sb2 += (x - mm) * (x - mm) / double(blocks - 1);
+    return std::max(1.0, double(n) / double(blocks) * sb2 / var);
+  };
+  const double vif = inflation(false, n > 3 ? f.rss / double(n - 3) : 0.0);
   Approach r;
+  r.window = window;
+  r.samples = n;
+  // An approach the record cannot tell from its own wander (its amplitude within two inflated
+  // standard errors) is no approach: the record is flat, steady at its mean.
+  if (!(std::abs(f.c1) > 2.0 * f.se_c1 * std::sqrt(vif))) {
+    const double vif0 = inflation(true, f.sd * f.sd);
+    r.final_value = r.last_value = f.mean;
+    r.drift = 0.0;
+    r.rms_residual = f.sd * std::sqrt(double(n - 1) / double(n));
+    r.uncertainty = 2.0 * f.sd / std::sqrt(double(n)) * std::sqrt(vif0);
+    r.determined = true;
+    return r;
+  }
   r.final_value = f.c0;
   r.time_constant = tau;
   const double e_last = std::exp(-window / tau);
   r.last_value = f.c0 + f.c1 * e_last;
   r.drift = -f.c1 * e_last / tau;
-  r.rms_residual = std::sqrt(f.rss / double(t.size()));
-  r.uncertainty = 2.0 * f.se_c0;  // about 95 % where the scatter is uncorrelated
-  r.window = window;
-  r.samples = t.size();
+  r.rms_residual = std::sqrt(f.rss / double(n));
+  r.uncertainty = 2.0 * f.se_c0 * std::sqrt(vif);  // about 95 %
   // Steady where the curve has turned over within the window, or where it is flat already (a
   // remaining step below the samples' own scatter needs no time constant).
   r.determined = tau <= window || std::abs(r.remaining()) <= r.rms_residual;
@@ -114,7 +152,7 @@ inline Approach fit_tail(const std::vector<double>& t, const std::vector<double>
 }  // namespace detail
 
 /// Fits the approach to the samples with t >= from. The uncertainty of v_inf is twice the fit's
-/// own standard error plus the difference between v_inf from the whole window and from its later
+/// own standard error (inflated where the residuals are correlated: batch means) plus the difference between v_inf from the whole window and from its later
 /// half alone (at the same tau): the second catches what the first cannot, a record whose noise
 /// is correlated (batches of cold burden charged) or whose tail bends away from one exponential. Needs at least 8 samples from
 /// `from` on, in increasing time, all finite.
@@ -145,8 +183,10 @@ inline Approach fit_approach(const std::vector<double>& t, const std::vector<dou
     if (ts[k] >= mid) { th.push_back(ts[k]); vh.push_back(vs[k]); }
   // The later half at the whole window's tau: a free tau there would wander to a ramp on a flat,
   // noisy tail and extrapolate without bound; at a fixed tau the half's v_inf is a line's intercept.
-  if (th.size() >= need / 2)
-    whole.uncertainty += std::abs(detail::fit_fixed_tau(th, vh, whole.time_constant).c0 - whole.final_value);
+  if (th.size() >= need / 2) {
+    const detail::FixedTauFit h = detail::fit_fixed_tau(th, vh, std::isnan(whole.time_constant) ? 1.0 : whole.time_constant);
+    whole.uncertainty += std::abs((std::isnan(whole.time_constant) ? h.mean : h.c0) - whole.final_value);
+  }
   return whole;
 }
 
