@@ -75,6 +75,7 @@ struct Options {
   double dt = 7.5e-5;
   // the slot
   double width = 0, height = 0, taper = 0, screw = 0, opening = 0, headroom = -1, trough = -1;
+  double along_screw = 0;  ///< share of the rate taken along the screws
   double band_width = -1;  ///< m, the central band (coal in chapter 6; the "centre" region of the curves)
   std::vector<double> rates;  ///< kg/s, both screws together
   std::vector<double> thesis_rates;  ///< the thesis's rates the preset scaled (empty for --rates)
@@ -133,6 +134,8 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m")->capture_default_str();
   app.add_option("--screw-length", o.screw, "how far each screw reaches in from its wall, m (default 0.3 x width)");
   app.add_option("--opening", o.opening, "width of the opening at each screw tip, m (default 4 ore diameters)");
+  app.add_option("--along-screw", o.along_screw, "share of the discharge rate taken from the spheres resting on the floor over each screw (between its wall and its opening, at random), the rest through the opening at its tip: the removal profile along the screw (0: all at the tips, as the thesis describes)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--trough-depth", o.trough, "depth of the screw troughs below the floor, m (default 0.4; tiny 0.12)");
   app.add_option("--headroom", o.headroom, "domain above the slot for the pour and the charging, m (default: from the bed)");
   app.add_option("--start-temperature", o.start_temperature, "burden and gas at the start, and charged burden, K")
@@ -265,6 +268,7 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   ss.dt = o.dt;
   ss.settle_time = o.settle_time;
   ss.discharge_rate = o.rates.front();
+  ss.along_screw = o.along_screw;
   ss.feed_temperature = o.start_temperature;
   ss.seed = o.seed;
   ss.threads = o.threads;

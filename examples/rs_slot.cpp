@@ -388,7 +388,9 @@ int run(const Options& o) {
             << " particle-steps/s on " << solver.threads() << " thread(s)\n"
             << "  time step: " << solver.time_step_report().str() << "\n"
             << "  settled solid fraction " << phi << " (sampled in the bed's core, d/20 lattice: +-0.003)\n"
-            << "  discharge: set " << o.rate << " kg/s, measured " << measured_rate << " kg/s ("
+            << "  discharge: set " << o.rate << " kg/s"
+            << (o.along_screw > 0 ? " (" + io::format_number(100 * o.along_screw, 3) + " % along the screws)" : std::string())
+            << ", measured " << measured_rate << " kg/s ("
             << study.screws().discharged_count() << " spheres, " << study.screws().discharged_mass() << " kg in "
             << solver.time() - t0 << " s)\n";
   std::cout << "  " << residence_line << "\n  " << tracers_line << "\n";

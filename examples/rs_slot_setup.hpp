@@ -56,6 +56,7 @@ struct Options {
   double dt = 7.5e-5;
   double width = 0, height = 0, screw = 0, opening = 0, taper = 0;
   double rate = -1;             // kg/s; < 0: from the preset
+  double along_screw = 0;       // share of the rate taken along the screws
   double settle_time = -1, discharge_time = -1;
   double snapshot_every = -1, average_window = -1;
   std::vector<double> snapshot_times;  // s of discharge; empty: from the preset
@@ -390,6 +391,7 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   ss.dt = o.dt;
   ss.settle_time = o.settle_time;
   ss.discharge_rate = o.rate;
+  ss.along_screw = o.along_screw;
   ss.seed = o.seed;
   ss.threads = o.threads;
   // the gas mesh keeps the thesis's 0.15 m cells (20 x 44 over 3.0 m x 6.6 m)
@@ -452,6 +454,8 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--screw-length", o.screw, "how far each screw reaches in from its wall, m (default 0.3 x width)");
   app.add_option("--opening", o.opening, "width of the opening at each screw tip, m (default 4 d)");
   app.add_option("--rate", o.rate, "discharge mass rate of both screws together, kg/s (default 36.14 x width / 3 m)");
+  app.add_option("--along-screw", o.along_screw, "share of the discharge rate taken from the spheres resting on the floor over each screw (between its wall and its opening, at random), the rest through the opening at its tip: the removal profile along the screw (0: all at the tips, as the thesis describes)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--inlet-velocity", o.inlet_velocity, "gas inlet superficial velocity, m/s (thesis: 2, 4, 6)")->capture_default_str();
   app.add_option("--inlet-height", o.inlet_height, "centre of each side-wall inlet above the floor, m")->capture_default_str();
   app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->capture_default_str();

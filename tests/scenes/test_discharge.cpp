@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ScrewDischarge + TopCharger on the settled 1500-sphere bed: a constant particle count, the set
 // rate met when the bed can feed it, an honest shortfall (no backlog burst) when it cannot,
-// charged spheres clear of the bed, and rate <= 0 emptying the troughs at once.
+// charged spheres clear of the bed, rate <= 0 emptying the troughs at once, and a share of the
+// rate taken along the screws (the removal profile) taken there.
 #include <catch2/catch.hpp>
 
 #include "slot_bed.hpp"
@@ -43,12 +44,16 @@ struct RunReport {
   double worst_insert_overlap = -INFINITY;
   bool count_constant = true;
   std::size_t below_at_start = 0;
+  double mass_over_screws = 0;        ///< kg taken from the floor over the screws (along_screw)
+  bool over_outside_screws = false;   ///< any of those not over a screw (between wall and opening)
 };
 
-RunReport discharge(double rate, double seconds) {
+RunReport discharge(double rate, double seconds, double along = 0.0) {
   SlotSolver s = settled();
   const std::size_t n = s.size();
-  scenes::ScrewDischarge screws(geometry(), rate);
+  scenes::ScrewDischarge screws(geometry(), rate, along);
+  const auto [tip1, tip2] = geometry().tips();
+  const double half_opening = 0.5 * geometry().opening_width;
   scenes::TopCharger charger(geometry(), 2);
   RunReport r;
   r.set_rate = rate;
@@ -57,9 +62,20 @@ RunReport discharge(double rate, double seconds) {
   const auto steps = static_cast<std::uint64_t>(seconds / kDt + 0.5);
   for (std::uint64_t k = 0; k < steps; ++k) {
     s.step();
+    // where the screws' candidates are before they are taken: above the floor is along a screw
+    std::vector<std::pair<std::uint64_t, Vec3>> low;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.particles().x[i].y < 1.5 * kR) low.emplace_back(s.particles().id[i], s.particles().x[i]);
     const auto removed = screws.apply(s);
     double mass = 0;
-    for (const auto& rm : removed) mass += rm.mass;
+    for (const auto& rm : removed) {
+      mass += rm.mass;
+      for (const auto& [id, x] : low)
+        if (id == rm.id && x.y > 0.0) {
+          r.mass_over_screws += rm.mass;
+          r.over_outside_screws = r.over_outside_screws || (x.x > tip1 - half_opening && x.x < tip2 + half_opening);
+        }
+    }
     r.max_removed_per_step = std::max(r.max_removed_per_step, removed.size());
     r.max_removed_mass_per_step = std::max(r.max_removed_mass_per_step, mass);
     std::vector<std::uint64_t> added;
@@ -145,4 +161,23 @@ TEST_CASE("ScrewDischarge with rate <= 0 takes every sphere below the floor at o
     s.run(200);  // and the scene runs on
     CHECK(s.size() == n);
   }
+}
+
+TEST_CASE("ScrewDischarge along the screws: the set share of the rate taken from the floor over them", "[scenes][discharge]") {
+  // half of 20 kg/s from the spheres resting on the floor between each wall and its opening, the
+  // other half through the openings; 3 s takes 60 kg, about the troughs' stock, so neither part
+  // starves and each share is met to a sphere's mass
+  const RunReport r = discharge(20.0, 3.0, 0.5);
+  const double m = settled().particles().mass[0];
+  const double total = r.measured_rate * r.seconds;
+  WARN("discharge along the screws: set 20 kg/s (half along), measured " << r.measured_rate << " kg/s, "
+       << r.mass_over_screws << " of " << total << " kg from the floor over the screws");
+  CHECK(r.count_constant);
+  CHECK(r.measured_rate == Approx(20.0).epsilon(0.02));
+  CHECK(r.mass_over_screws == Approx(0.5 * total).margin(2 * m));
+  CHECK_FALSE(r.over_outside_screws);
+  CHECK(r.worst_insert_overlap < 0.01);
+  // and none along them when the share is 0 (the default, the thesis's)
+  CHECK(discharge(20.0, 0.5).mass_over_screws == 0.0);
+  CHECK_THROWS_WITH(scenes::ScrewDischarge(geometry(), 20.0, 1.5), Catch::Matchers::Contains("discharge.along_screw"));
 }
