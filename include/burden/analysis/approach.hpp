@@ -116,7 +116,7 @@ inline Approach fit_tail(const std::vector<double>& t, const std::vector<double>
       ++count[k * blocks / n];
     }
     double mm = 0;
-    for (std::size_t b = 0; b < blocks; ++b) mm += (mean[b] /= double(count[b])) / double(blocks);
+    for (std::size_t j = 0; j < blocks; ++j) mm += (mean[j] /= double(count[j])) / double(blocks);
     double sb2 = 0;
     for (double x : mean) sb2 += (x - mm) * (x - mm) / double(blocks - 1);
     return std::max(1.0, double(n) / double(blocks) * sb2 / var);
