@@ -986,9 +986,11 @@ inline std::string steady_summary(const CaseResult& c) {
   s << "    steady bed temperature (T_inf - A exp(-t / tau), fitted from a third of the hot gas on): ";
   try {
     const analysis::Approach a = analysis::fit_approach(c.t_gas, c.T_mean, std::max(0.0, c.t_gas.back() / 3));
-    s << io::format_number(a.final_value - kelvin, 4) << " +- " << io::format_number(a.uncertainty, 2) << " C, tau "
-      << io::format_number(a.time_constant, 3) << " s, " << io::format_number(a.remaining(), 3) << " K still to rise ("
-      << io::format_number(a.drift, 2) << " K/s at the end): "
+    s << io::format_number(a.final_value - kelvin, 4) << " +- " << io::format_number(a.uncertainty, 2) << " C, "
+      << (std::isnan(a.time_constant) ? std::string("flat (no approach left within its scatter)")
+                                      : "tau " + io::format_number(a.time_constant, 3) + " s")
+      << ", " << io::format_number(a.remaining(), 3) << " K still to rise (" << io::format_number(a.drift, 2)
+      << " K/s at the end): "
       << (a.determined ? "reached within the run's scatter or its time constant"
                        : "NOT reached: the run ended on a ramp, T_inf is an extrapolation; run longer")
       << "\n";

@@ -815,7 +815,8 @@ void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md
     try {
       const analysis::Approach a = analysis::fit_approach(h.t, h.T, f);
       md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4) << " | "
-         << num(a.final_value, 4) << " +- " << num(a.uncertainty, 2) << " | " << num(a.time_constant, 3) << " | "
+         << num(a.final_value, 4) << " +- " << num(a.uncertainty, 2) << " | "
+         << (std::isnan(a.time_constant) ? std::string("flat") : num(a.time_constant, 3)) << " | "
          << num(a.remaining(), 3) << " | " << num(a.drift, 2) << " | " << num(a.rms_residual, 2) << " | "
          << (a.determined ? "yes" : "**no**") << " |\n";
       all = all && a.determined;
