@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -184,8 +185,11 @@ inline Approach fit_approach(const std::vector<double>& t, const std::vector<dou
   // The later half at the whole window's tau: a free tau there would wander to a ramp on a flat,
   // noisy tail and extrapolate without bound; at a fixed tau the half's v_inf is a line's intercept.
   if (th.size() >= need / 2) {
-    const detail::FixedTauFit h = detail::fit_fixed_tau(th, vh, std::isnan(whole.time_constant) ? 1.0 : whole.time_constant);
-    whole.uncertainty += std::abs((std::isnan(whole.time_constant) ? h.mean : h.c0) - whole.final_value);
+    // a flat record's steady value is its mean: the later half's mean, no fit at a made-up tau
+    const double half = std::isnan(whole.time_constant)
+                            ? std::accumulate(vh.begin(), vh.end(), 0.0) / double(vh.size())
+                            : detail::fit_fixed_tau(th, vh, whole.time_constant).c0;
+    whole.uncertainty += std::abs(half - whole.final_value);
   }
   return whole;
 }
