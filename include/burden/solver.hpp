@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <iostream>
 #include <limits>
@@ -33,6 +34,7 @@
 
 #include "boundary/box.hpp"
 #include "boundary/walls.hpp"
+#include "contact/batch.hpp"
 #include "contact/law.hpp"
 #include "core/error.hpp"
 #include "core/material.hpp"
@@ -58,6 +60,9 @@ struct Settings {
   int sort_every = 20;              ///< sort particles by cell every this many list builds (0: never)
   std::uint64_t keep_state_every = 1000;  ///< steps between copies of the last good state (0: never)
   int threads = 0;                  ///< OpenMP threads (0: all); ignored without burden::openmp
+  bool simd = true;                 ///< contact forces a vector of pairs at a time (core/lanes.hpp) where
+                                    ///< every slot of the law allows it; false: one pair at a time (the
+                                    ///< same forces to round-off, for checks)
   heat::Settings heat;              ///< read only by a model with heat transfer
 
   void validate() const {
@@ -881,27 +886,53 @@ class Solver {
     dirty_ = false;
   }
 
-  /// What the contact state needs of one particle; the pair loop loads particle i's once.
-  struct Side {
-    Vec3 v, w;
-    double r, inv_mass, inv_inertia, T;
+  /// What the contact state needs of one particle (R = double), or of one particle per lane.
+  template <class R>
+  struct BasicSide {
+    BasicVec3<R> v, w;
+    R r, inv_mass, inv_inertia, T;
   };
+  using Side = BasicSide<double>;
   BURDEN_INLINE Side side(std::size_t i) const noexcept {
-    if constexpr (has_heat)
-      return {p_.v[i], p_.w[i], p_.radius[i], p_.inv_mass[i], p_.inv_inertia[i], p_.template get<field::Temperature>()[i]};
-    else
-      return {p_.v[i], p_.w[i], p_.radius[i], p_.inv_mass[i], p_.inv_inertia[i], 0.0};
+    const std::uint32_t idx = static_cast<std::uint32_t>(i);
+    return side_of<double>(&idx);
+  }
+  /// The sides of particles idx[0 .. width<R>), gathered lane by lane.
+  template <class R>
+  BURDEN_INLINE BasicSide<R> side_of(const std::uint32_t* idx) const noexcept {
+    return side_of<R>(idx, gather<R>(p_.radius, idx));
+  }
+  template <class R>
+  BURDEN_INLINE BasicSide<R> side_of(const std::uint32_t* idx, const R& radius) const noexcept {
+    BasicSide<R> o{gather<R>(p_.v, idx), gather<R>(p_.w, idx), radius, gather<R>(p_.inv_mass, idx),
+                   gather<R>(p_.inv_inertia, idx), R(0)};
+    if constexpr (has_heat) o.T = gather<R>(p_.template get<field::Temperature>(), idx);
+    return o;
+  }
+  template <class R>
+  BURDEN_INLINE static R gather(const std::vector<double>& a, const std::uint32_t* idx) noexcept {
+    return lanes::generate<R>([&](std::size_t l) { return a[idx[l]]; });
+  }
+  template <class R>
+  BURDEN_INLINE static BasicVec3<R> gather(const std::vector<Vec3>& a, const std::uint32_t* idx) noexcept {
+    return {lanes::generate<R>([&](std::size_t l) { return a[idx[l]].x; }),
+            lanes::generate<R>([&](std::size_t l) { return a[idx[l]].y; }),
+            lanes::generate<R>([&](std::size_t l) { return a[idx[l]].z; })};
   }
 
   /// The contact state of touching particles a (i) and b (j) at separation d (nearest image),
-  /// |d| = dist; the lever arms a_i, a_j come back too (the torques need them).
-  BURDEN_INLINE contact::Geometry pair_state(const Side& a, const Side& b, const Vec3& d, double dist, double& ai,
-                                             double& aj) const noexcept {
-    const double rs = a.r + b.r;
-    contact::Geometry g;
+  /// |d| = dist; the lever arms a_i, a_j come back too (the torques need them). One form for one
+  /// contact and for one contact per lane.
+  template <class R>
+  BURDEN_INLINE contact::BasicGeometry<R> pair_state(const BasicSide<R>& a, const BasicSide<R>& b,
+                                                     const BasicVec3<R>& d, const R& dist, R& ai,
+                                                     R& aj) const noexcept {
+    const R rs = a.r + b.r;
+    contact::BasicGeometry<R> g;
     g.overlap = rs - dist;
     // the contact's arithmetic is one long chain of sqrt and div: keep divisions off it
-    g.n = dist > 0 ? (1.0 / dist) * d : Vec3{1, 0, 0};
+    const auto apart = dist > 0.0;
+    g.n = lanes::select(apart, (1.0 / lanes::select(apart, dist, 1.0)) * d, BasicVec3<R>{R(1), R(0), R(0)});
     ai = a.r - 0.5 * g.overlap;
     aj = b.r - 0.5 * g.overlap;
     g.r_eff = a.r * b.r / rs;
@@ -911,7 +942,7 @@ class Solver {
     g.v_n = dot(g.v_rel, g.n);
     g.v_t = g.v_rel - g.v_n * g.n;
     g.w_rel = a.w - b.w;
-    g.dt = settings_.dt;
+    g.dt = R(settings_.dt);
     if constexpr (has_heat) g.temperature = 0.5 * (a.T + b.T);
     return g;
   }
@@ -944,42 +975,168 @@ class Solver {
     return true;
   }
 
-  /// Contact forces of particle i's half-list pairs, accumulated into F/T (i's and its partners').
-  void pair_forces_of(std::size_t i, Vec3* F, Vec3* T, ContactStats& st) noexcept {
-    const std::size_t nm = materials_.size();
-    const Vec3 xi = p_.x[i];
-    const Side si = side(i);
-    const double ri = si.r;
-    const pair_params* row = &pair_tab_[p_.material[i] * nm];
-    Vec3 fi{}, ti{};
-    const NearestImage image(settings_.box);
-    std::size_t contacts = 0;
-    double max_ratio = st.max_overlap_ratio;
-    for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
-      const std::uint32_t j = lists_.partner[k];
-      const Vec3 d = image(p_.x[j] - xi);
-      const double rj = p_.radius[j];
-      const double rs = ri + rj, d2 = norm2(d);
-      if (d2 >= rs * rs) {
-        if constexpr (law_type::has_history)
-          if (!is_zero(lists_.history[k])) lists_.history[k] = history_type{};
-        continue;
-      }
-      double ai, aj;
-      const contact::Geometry g = pair_state(si, side(j), d, std::sqrt(d2), ai, aj);
-      const contact::Result res = law_(row[p_.material[j]], g, lists_.history[k]);
-      fi += res.force;
-      F[j] -= res.force;
-      const Vec3 arm = cross(g.n, res.tangential);
-      ti += ai * arm + res.torque;
-      T[j] += aj * arm - res.torque;
-      ++contacts;
-      if (g.overlap > max_ratio * rs) max_ratio = g.overlap / rs;
+  // ---- the contact forces: two passes (docs/design.md, "The force loop") ----
+  // 1. over the listed pairs, a batch of lanes::width<R> at a time (contiguous k, any owners):
+  //    geometry and law per lane, each pair's force and its torques on i and j into pair_out_,
+  //    the histories updated; 2. per particle, its pairs' forces summed in one fixed order (its own
+  //    pairs, then those it is the partner of). No pair writes another's slot and no particle
+  //    another's, so threads share nothing, and the forces do not depend on the thread count.
+
+  /// Whether the lane path is compiled: every slot of the law runs on lanes::Lane.
+  static constexpr bool lane_law = lanes::width<lanes::Lane> > 1 && law_type::template runs_on<lanes::Lane>;
+
+  /// Per pair: the force on i and the torques on i and j. Blocks of W pairs (the pass's lane
+  /// count), each block 9 rows of W: a batch stores whole vectors, and pass 2 finds one pair's 9
+  /// values in one block of 9 W doubles (adjacent cache lines) rather than in 9 distant rows.
+  struct PairOut {
+    std::vector<double> data;
+    void resize(std::size_t pairs) {
+      const std::size_t n = 9 * (pairs + lanes::width<lanes::Lane>);
+      if (data.size() < n) data.resize(n);
     }
-    F[i] += fi;
-    T[i] += ti;
-    st.contacts += contacts;
-    st.max_overlap_ratio = max_ratio;
+    /// Component c of pair k in a layout of W lanes.
+    template <std::size_t W>
+    static constexpr std::size_t at(std::size_t k, int c) noexcept {
+      return (k / W) * (9 * W) + static_cast<std::size_t>(c) * W + k % W;
+    }
+  };
+
+  /// Pass 1 for the batch of pairs k0 .. k0 + width<R> (the list's last batch may be shorter).
+  template <class R>
+  BURDEN_INLINE void pair_batch(std::size_t k0, ContactStats& st) noexcept {
+    constexpr std::size_t W = lanes::width<R>;
+    using V = BasicVec3<R>;
+    using H = typename law_type::template HistoryOf<R>;
+    const std::size_t valid = std::min(W, lists_.pair_count() - k0);
+    std::uint32_t I[W], J[W];
+    for (std::size_t l = 0; l < W; ++l) {
+      const std::size_t k = k0 + (l < valid ? l : valid - 1);  // short batch: repeat the last pair
+      I[l] = lists_.owner[k];
+      J[l] = lists_.partner[k];
+    }
+    const NearestImage image(settings_.box);
+    const V d = image(gather<R>(p_.x, J) - gather<R>(p_.x, I));
+    const R ri = gather<R>(p_.radius, I), rj = gather<R>(p_.radius, J);
+    const R rs = ri + rj, d2 = norm2(d);
+    auto touch = d2 < rs * rs;
+    if constexpr (W > 1)
+      if (valid < W) touch = touch && lanes::generate<R>([](std::size_t l) { return static_cast<double>(l); }) <
+                                          static_cast<double>(valid);
+    double* out[9];
+    for (int c = 0; c < 9; ++c) out[c] = pair_out_.data.data() + PairOut::template at<W>(k0, c);
+    if (!lanes::any(touch)) {
+      for (int c = 0; c < 9; ++c) lanes::store(R(0), out[c]);
+      if constexpr (law_type::has_history)
+        for (std::size_t l = 0; l < valid; ++l)
+          if (!is_zero(lists_.history[k0 + l])) lists_.history[k0 + l] = history_type{};
+      return;
+    }
+    R ai, aj;
+    const contact::BasicGeometry<R> g = pair_state(side_of<R>(I, ri), side_of<R>(J, rj), d, lanes::sqrt(d2), ai, aj);
+    H h;
+    if constexpr (std::is_same_v<R, double>) {
+      if constexpr (law_type::has_history) h = lists_.history[k0];
+    } else if constexpr (law_type::has_history) {
+      contact::load_lanes<R>(&lists_.history[k0], valid, h);
+    }
+    contact::BasicResult<R> res;
+    const std::size_t nm = materials_.size();
+    const std::size_t q0 = p_.material[I[0]] * nm + p_.material[J[0]];
+    bool uniform = true;
+    if constexpr (W > 1)
+      if (nm > 1)
+        for (std::size_t l = 1; l < valid; ++l) uniform = uniform && p_.material[I[l]] * nm + p_.material[J[l]] == q0;
+    if (uniform) {
+      res = law_(pair_tab_[q0], g, h);
+    } else if constexpr (W > 1) {  // a batch across material pairs: each pair type over its lanes
+      const R q = lanes::generate<R>([&](std::size_t l) {
+        return l < valid ? static_cast<double>(p_.material[I[l]] * nm + p_.material[J[l]]) : -1.0;
+      });
+      const H h0 = h;
+      bool done[W] = {};
+      for (std::size_t l = 0; l < valid; ++l) {
+        if (done[l]) continue;
+        const double ql = lanes::lane(q, l);
+        const auto m = q == ql;
+        for (std::size_t u = l; u < valid; ++u) done[u] = done[u] || lanes::lane(q, u) == ql;
+        H hq = h0;
+        const contact::BasicResult<R> rq = law_(pair_tab_[static_cast<std::size_t>(ql)], g, hq);
+        res.force = lanes::select(m, rq.force, res.force);
+        res.tangential = lanes::select(m, rq.tangential, res.tangential);
+        res.torque = lanes::select(m, rq.torque, res.torque);
+        h = contact::select_lanes<R, history_type>(m, hq, h);
+      }
+    }
+    const V arm = cross(g.n, res.tangential);
+    const V f = lanes::select(touch, res.force, V{});
+    const V ti = lanes::select(touch, ai * arm + res.torque, V{});
+    const V tj = lanes::select(touch, aj * arm - res.torque, V{});
+    lanes::store(f.x, out[0]); lanes::store(f.y, out[1]); lanes::store(f.z, out[2]);
+    lanes::store(ti.x, out[3]); lanes::store(ti.y, out[4]); lanes::store(ti.z, out[5]);
+    lanes::store(tj.x, out[6]); lanes::store(tj.y, out[7]); lanes::store(tj.z, out[8]);
+    if constexpr (law_type::has_history) {
+      if constexpr (std::is_same_v<R, double>) lists_.history[k0] = touch ? h : history_type{};
+      else contact::store_lanes<R>(h, touch, valid, &lists_.history[k0]);
+    }
+    st.contacts += lanes::count(touch);
+    const auto deeper = touch && g.overlap > st.max_overlap_ratio * rs;
+    if (lanes::any(deeper))
+      st.max_overlap_ratio = lanes::hmax(lanes::select(deeper, g.overlap / rs, st.max_overlap_ratio));
+  }
+
+  /// Pass 1 over every listed pair, a batch of width<R> at a time (threaded over batches).
+  template <class R>
+  void pair_pass(bool par) {
+    constexpr std::size_t W = lanes::width<R>;
+    const long batches = static_cast<long>((lists_.pair_count() + W - 1) / W);
+    if (!par) {
+      for (long b = 0; b < batches; ++b) pair_batch<R>(static_cast<std::size_t>(b) * W, stats_);
+      return;
+    }
+#if BURDEN_OMP
+#pragma omp parallel num_threads(threads_used())
+    {
+      ContactStats local;  // per thread: a shared array of them would bounce one cache line
+#pragma omp for schedule(static)
+      for (long b = 0; b < batches; ++b) pair_batch<R>(static_cast<std::size_t>(b) * W, local);
+#pragma omp critical(burden_contact_stats)
+      {  // integer sum and max: the same in any order
+        stats_.contacts += local.contacts;
+        stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
+      }
+    }
+#endif
+  }
+
+  /// Pass 2 for particle i: its own pairs in list order, then those it is the partner of (pass 1
+  /// ran W lanes wide).
+  template <std::size_t W>
+  BURDEN_INLINE void sum_pair_forces(std::size_t i) noexcept {
+    const double* o = pair_out_.data.data();
+    Vec3 f{}, t{};
+    for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
+      const double* q = o + PairOut::template at<W>(k, 0);
+      f += Vec3{q[0], q[W], q[2 * W]};
+      t += Vec3{q[3 * W], q[4 * W], q[5 * W]};
+    }
+    for (std::uint32_t r = lists_.rev_offset[i]; r < lists_.rev_offset[i + 1]; ++r) {
+      const double* q = o + PairOut::template at<W>(lists_.rev_pair[r], 0);
+      f -= Vec3{q[0], q[W], q[2 * W]};
+      t += Vec3{q[6 * W], q[7 * W], q[8 * W]};
+    }
+    p_.f[i] = f;
+    p_.torque[i] = t;
+  }
+  template <std::size_t W>
+  void sum_pass(bool par) noexcept {
+    const std::size_t n = p_.size();
+    const long listed = static_cast<long>(std::min(n, lists_.offset.empty() ? 0 : lists_.offset.size() - 1));
+#if BURDEN_OMP
+#pragma omp parallel for schedule(static) if (par) num_threads(threads_used())
+#endif
+    for (long i = 0; i < listed; ++i) sum_pair_forces<W>(static_cast<std::size_t>(i));
+    (void)par;
+    for (std::size_t i = static_cast<std::size_t>(listed); i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
   }
 
   void wall_forces() noexcept {
@@ -1002,52 +1159,20 @@ class Solver {
   }
 
   void compute_forces() {
-    const std::size_t n = p_.size();
     stats_ = {};
-    const int nt = threads_used();
-    if (!threaded()) {
-      for (std::size_t i = 0; i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
-      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, p_.f.data(), p_.torque.data(), stats_);
+    pair_out_.resize(lists_.pair_count());
+    const bool par = threaded();
+    constexpr std::size_t L = lanes::width<lanes::Lane>;
+    if (lane_law && settings_.simd) {
+      if constexpr (lane_law) {
+        pair_pass<lanes::Lane>(par);
+        sum_pass<L>(par);
+      }
     } else {
-      threaded_pair_forces(nt);
+      pair_pass<double>(par);
+      sum_pass<1>(par);
     }
     wall_forces();
-  }
-
-  /// Pairs split over threads by contiguous ranges of i; each thread accumulates into its own
-  /// buffers, reduced in thread order: results are the same for a given thread count, and
-  /// equal to the serial ones to round-off.
-  void threaded_pair_forces([[maybe_unused]] int nt) {
-#if BURDEN_OMP
-    const std::size_t n = p_.size();
-    fbuf_.resize(static_cast<std::size_t>(nt));
-    tbuf_.resize(static_cast<std::size_t>(nt));
-#pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num();
-      auto& F = fbuf_[t];
-      auto& T = tbuf_[t];
-      F.assign(n, Vec3{});
-      T.assign(n, Vec3{});
-      ContactStats local;  // per thread: a shared array of them would bounce one cache line
-      // Round-robin chunks balance the bed's denser bottom against its top; a static schedule
-      // keeps each i on the same thread, so a given thread count repeats bit for bit.
-#pragma omp for schedule(static, 256)
-      for (std::size_t i = 0; i < n; ++i) pair_forces_of(i, F.data(), T.data(), local);
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        Vec3 f{}, tq{};
-        for (int u = 0; u < nt; ++u) { f += fbuf_[u][i]; tq += tbuf_[u][i]; }
-        p_.f[i] = f;
-        p_.torque[i] = tq;
-      }
-#pragma omp critical(burden_contact_stats)
-      {  // integer sum and max: the same in any order
-        stats_.contacts += local.contacts;
-        stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
-      }
-    }
-#endif
   }
 
   void keep_good_state() {
@@ -1092,7 +1217,7 @@ class Solver {
   std::vector<double> dt_rmin_, dt_rmax_;  ///< per material, the sizes dt_report_ covers
   std::vector<double> scene_rmin_, scene_rmax_;  ///< parallel/ only: the whole domain's sizes
   std::vector<std::string> warnings_;
-  std::vector<std::vector<Vec3>> fbuf_, tbuf_;
+  PairOut pair_out_;  ///< pass 1's per-pair forces and torques (scratch, rebuilt every step)
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
   std::function<void()> settle_;        ///< parallel/ only: the ranks agree on failures

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "../core/error.hpp"
+#include "../core/lanes.hpp"
 #include "../core/vec3.hpp"
 
 namespace burden {
@@ -62,8 +63,13 @@ struct NearestImage {
   bool px, py, pz;
   explicit NearestImage(const Box& b) noexcept
       : Lx(b.length(0)), Ly(b.length(1)), Lz(b.length(2)), px(b.periodic[0]), py(b.periodic[1]), pz(b.periodic[2]) {}
-  static double shift(double d, double L) noexcept { return d > 0.5 * L ? d - L : (d < -0.5 * L ? d + L : d); }
-  Vec3 operator()(Vec3 d) const noexcept {
+  /// R: double, or a lane type (core/lanes.hpp) for one separation per lane.
+  template <class R>
+  BURDEN_INLINE static R shift(const R& d, double L) noexcept {
+    return lanes::select(d > 0.5 * L, d - L, lanes::select(d < -0.5 * L, d + L, d));
+  }
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(BasicVec3<R> d) const noexcept {
     if (px) d.x = shift(d.x, Lx);
     if (py) d.y = shift(d.y, Ly);
     if (pz) d.z = shift(d.z, Lz);

@@ -15,7 +15,10 @@ struct NoCohesion {
   static constexpr std::string_view name = "no_cohesion";
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  BURDEN_INLINE double operator()(const Pair&, const Geometry&, const NormalForce&) const noexcept { return 0.0; }
+  template <class R>
+  BURDEN_INLINE R operator()(const Pair&, const BasicGeometry<R>&, const BasicNormalForce<R>&) const noexcept {
+    return R(0);
+  }
 };
 
 /// Simplified JKR cohesion (after Johnson, Kendall & Roberts, Proc. R. Soc. A 324 (1971) 301; in
@@ -29,7 +32,8 @@ struct SimplifiedJKR {
     double k_c;  ///< J/m^3
   };
   Pair pair(const MaterialPair& m) const { return {m.cohesion}; }
-  BURDEN_INLINE double operator()(const Pair& p, const Geometry&, const NormalForce& nf) const noexcept {
+  template <class R>
+  BURDEN_INLINE R operator()(const Pair& p, const BasicGeometry<R>&, const BasicNormalForce<R>& nf) const noexcept {
     return p.k_c * std::numbers::pi * nf.contact_radius * nf.contact_radius;
   }
 };

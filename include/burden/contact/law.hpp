@@ -71,14 +71,14 @@ namespace detail {
 /// The cohesion history a composed law stores: the law's History, or void when it has none or an
 /// empty one (then JoinedHistory has no cohesion member at all, and the law's layout is what it
 /// was before cohesion could remember anything).
-template <class C>
+template <class C, class R>
 struct stored_cohesion_history { using type = void; };
-template <class C>
-  requires CohesionWithHistory<C> && (!std::is_empty_v<typename C::History>)
-struct stored_cohesion_history<C> { using type = typename C::History; };
+template <class C, class R>
+  requires CohesionWithHistory<C> && (!std::is_empty_v<typename C::History>) && requires { typename history_of_t<C, R>; }
+struct stored_cohesion_history<C, R> { using type = history_of_t<C, R>; };
 }  // namespace detail
-template <class C>
-using stored_cohesion_history_t = typename detail::stored_cohesion_history<C>::type;
+template <class C, class R = double>
+using stored_cohesion_history_t = typename detail::stored_cohesion_history<C, R>::type;
 
 /// The per-contact history of a composed law: the tangential and rolling slots' histories side by
 /// side, and the cohesion slot's where it has one (C not void). Empty slots take no room
@@ -113,6 +113,9 @@ struct Law {
   using rolling_type = R;
   using cohesion_type = C;
   using History = JoinedHistory<typename T::History, typename R::History, stored_cohesion_history_t<C>>;
+  /// The history for number type L (core/lanes.hpp); History is HistoryOf<double>.
+  template <class L>
+  using HistoryOf = JoinedHistory<history_of_t<T, L>, history_of_t<R, L>, stored_cohesion_history_t<C, L>>;
   /// Whether the cohesion slot keeps a (non-empty) history of its own.
   static constexpr bool has_cohesion_history = !std::is_void_v<stored_cohesion_history_t<C>>;
   static constexpr bool has_history = has_cohesion_history ||
@@ -132,24 +135,45 @@ struct Law {
 
   Pair pair(const MaterialPair& m) const { return {normal.pair(m), tangential.pair(m), rolling.pair(m), cohesion.pair(m)}; }
 
-  /// Force and torques on i for one contact; h is updated in place.
-  BURDEN_INLINE Result operator()(const Pair& p, const Geometry& g, History& h) const noexcept {
-    const NormalForce nf = normal(p.n, g);
-    const double fn = nf.total - cohesion_force(p.c, g, nf, h);
-    const Vec3 ft = tangential(p.t, g, nf, h.tangential);
-    const Vec3 tr = rolling(p.r, g, nf, h.rolling);
+  /// Whether every slot runs on number type L: with L a lane type, the solver evaluates a vector
+  /// of contacts at once; a slot written for double only keeps the whole law one contact at a time.
+  template <class L>
+  static constexpr bool runs_on = requires(const N& n, const T& t, const R& r, const C& c, const Pair& p,
+                                           const BasicGeometry<L>& g, const BasicNormalForce<L>& nf,
+                                           history_of_t<T, L>& ht, history_of_t<R, L>& hr) {
+    { n(p.n, g) } -> std::same_as<BasicNormalForce<L>>;
+    { t(p.t, g, nf, ht) } -> std::same_as<BasicVec3<L>>;
+    { r(p.r, g, nf, hr) } -> std::same_as<BasicVec3<L>>;
+  } && (!CohesionWithHistory<C> ? requires(const C& c, const Pair& p, const BasicGeometry<L>& g,
+                                           const BasicNormalForce<L>& nf) {
+    { c(p.c, g, nf) } -> std::same_as<L>;
+  } : requires(const C& c, const Pair& p, const BasicGeometry<L>& g, const BasicNormalForce<L>& nf,
+               history_of_t<C, L>& hc) {
+    { c(p.c, g, nf, hc) } -> std::same_as<L>;
+  });
+
+  /// Force and torques on i for one contact (L = double), or for one contact per lane (L a lane
+  /// type, where runs_on<L>); h is updated in place.
+  template <class L>
+    requires(std::is_same_v<L, double> || runs_on<L>)
+  BURDEN_INLINE BasicResult<L> operator()(const Pair& p, const BasicGeometry<L>& g, HistoryOf<L>& h) const noexcept {
+    const BasicNormalForce<L> nf = normal(p.n, g);
+    const L fn = nf.total - cohesion_force(p.c, g, nf, h);
+    const BasicVec3<L> ft = tangential(p.t, g, nf, h.tangential);
+    const BasicVec3<L> tr = rolling(p.r, g, nf, h.rolling);
     return {ft - fn * g.n, ft, tr};
   }
 
   /// The cohesion slot's attraction, N, with its history where it keeps one (updated in place).
-  BURDEN_INLINE double cohesion_force(const typename C::Pair& pc, const Geometry& g, const NormalForce& nf,
-                                      History& h) const noexcept {
+  template <class L>
+  BURDEN_INLINE L cohesion_force(const typename C::Pair& pc, const BasicGeometry<L>& g, const BasicNormalForce<L>& nf,
+                                 HistoryOf<L>& h) const noexcept {
     if constexpr (!CohesionWithHistory<C>) {
       return cohesion(pc, g, nf);
     } else if constexpr (has_cohesion_history) {
       return cohesion(pc, g, nf, h.cohesion);
     } else {
-      typename C::History none{};  // an empty history: nothing to keep
+      history_of_t<C, L> none{};  // an empty history: nothing to keep
       return cohesion(pc, g, nf, none);
     }
   }

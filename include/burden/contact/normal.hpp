@@ -2,6 +2,7 @@
 // burden: normal contact laws (the first slot of contact::Law). SI units.
 // A normal law maps the contact geometry to the elastic and total normal force magnitudes.
 // It also knows its contact time and its stability limit, so the solver can check dt.
+// operator() is a template over the number type: double, or a SIMD lane type (core/lanes.hpp).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -27,12 +28,13 @@ struct HertzDamped {
   };
   Pair pair(const MaterialPair& m) const { return {m.E_star, hertz_damping_from_restitution(m.restitution)}; }
 
-  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
-    const double a = std::sqrt(g.r_eff * g.overlap);             // contact radius
-    const double elastic = (4.0 / 3.0) * p.E_star * a * g.overlap; // = 4/3 E* sqrt(R*) d^1.5
-    const double damp = p.c_n * std::sqrt(6.0 * g.m_eff * p.E_star * a);
-    const double total = elastic - damp * g.v_n;
-    return {elastic, total > 0 ? total : 0.0, a};
+  template <class R>
+  BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
+    const R a = lanes::sqrt(g.r_eff * g.overlap);             // contact radius
+    const R elastic = (4.0 / 3.0) * p.E_star * a * g.overlap; // = 4/3 E* sqrt(R*) d^1.5
+    const R damp = p.c_n * lanes::sqrt(6.0 * g.m_eff * p.E_star * a);
+    const R total = elastic - damp * g.v_n;
+    return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
 
   /// Elastic energy stored in the contact: 8/15 E* sqrt(R*) d^2.5, J.
@@ -79,10 +81,11 @@ struct LinearSpringDashpot {
     require("LinearSpringDashpot.stiffness", stiffness, Range::positive(), "N/m");
     return {stiffness, linear_damping_ratio_from_restitution(m.restitution)};
   }
-  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
-    const double elastic = p.k_n * g.overlap;
-    const double total = elastic - 2.0 * p.zeta * std::sqrt(p.k_n * g.m_eff) * g.v_n;
-    return {elastic, total > 0 ? total : 0.0, std::sqrt(g.r_eff * g.overlap)};
+  template <class R>
+  BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
+    const R elastic = p.k_n * g.overlap;
+    const R total = elastic - 2.0 * p.zeta * lanes::sqrt(p.k_n * g.m_eff) * g.v_n;
+    return {elastic, lanes::select(total > 0.0, total, 0.0), lanes::sqrt(g.r_eff * g.overlap)};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept { return 0.5 * p.k_n * g.overlap * g.overlap; }
   double contact_time(const Pair& p, double m_eff, double, double) const {
@@ -112,11 +115,12 @@ struct HertzScaledSpring {
     require("HertzScaledSpring.damping", damping, Range::non_negative());
     return {stiffness, damping};
   }
-  BURDEN_INLINE NormalForce operator()(const Pair& p, const Geometry& g) const noexcept {
-    const double a = std::sqrt(g.r_eff * g.overlap);
-    const double elastic = a * p.k_n * g.overlap;
-    const double total = elastic - a * g.m_eff * p.gamma_n * g.v_n;
-    return {elastic, total > 0 ? total : 0.0, a};
+  template <class R>
+  BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
+    const R a = lanes::sqrt(g.r_eff * g.overlap);
+    const R elastic = a * p.k_n * g.overlap;
+    const R total = elastic - a * g.m_eff * p.gamma_n * g.v_n;
+    return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept {
     return 0.4 * p.k_n * std::sqrt(g.r_eff * g.overlap) * g.overlap * g.overlap;

@@ -15,9 +15,15 @@ namespace burden::contact {
 struct NoRolling {
   static constexpr std::string_view name = "no_rolling";
   using History = NoHistory;
+  template <class R>
+  using HistoryOf = NoHistory;
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  BURDEN_INLINE Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair&, const BasicGeometry<R>&, const BasicNormalForce<R>&,
+                                        History&) const noexcept {
+    return {};
+  }
 };
 
 /// The thesis's rolling friction (Table 3.1; Zhou et al. 1999): a torque of constant magnitude
@@ -27,26 +33,36 @@ struct NoRolling {
 struct ConstantRolling {
   static constexpr std::string_view name = "constant_rolling";
   using History = NoHistory;
+  template <class R>
+  using HistoryOf = NoHistory;
   struct Pair {
     double mu_r;  ///< m
   };
   Pair pair(const MaterialPair& m) const { return {m.rolling}; }
-  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History&) const noexcept {
-    const double w2 = norm2(g.w_rel);
-    if (w2 == 0.0 || p.mu_r == 0.0) return {};
-    const double w = std::sqrt(w2);
-    const double mag = p.mu_r * nf.elastic;
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>& nf,
+                                        History&) const noexcept {
+    using V = BasicVec3<R>;
+    const R w2 = norm2(g.w_rel);
+    const auto still = w2 == 0.0;
+    if (p.mu_r == 0.0 || lanes::all(still)) return {};
+    const R w = lanes::sqrt(lanes::select(still, 1.0, w2));
+    const R mag = p.mu_r * nf.elastic;
     // would this torque reverse the relative spin within the step? then just stop it
-    if (mag * g.dt * g.inv_inertia > w) return (-1.0 / (g.dt * g.inv_inertia)) * g.w_rel;
-    return (-mag / w) * g.w_rel;
-  }};
+    const auto stops = mag * g.dt * g.inv_inertia > w;
+    const V brake = lanes::select(stops, (-1.0 / (g.dt * g.inv_inertia)) * g.w_rel, (-mag / w) * g.w_rel);
+    return lanes::select(still, V{}, brake);
+  }
+};
 
 /// The rolling spring's torque on i (EpsdRolling), N m, kept per contact in the contact plane.
 /// Seen from j the relative rotation and the torque both point the other way.
-struct RollingSpringHistory {
-  Vec3 torque;
-  constexpr RollingSpringHistory flipped() const noexcept { return {-torque}; }
+template <class R>
+struct BasicRollingSpringHistory {
+  BasicVec3<R> torque;
+  constexpr BasicRollingSpringHistory flipped() const noexcept { return {-torque}; }
 };
+using RollingSpringHistory = BasicRollingSpringHistory<double>;
 
 /// Elastic-plastic spring-dashpot rolling resistance (Ai, Chen, Rotter & Ooi 2011, "model C"; as
 /// LIGGGHTS's `epsd2`): a spring on the relative rolling rotation, capped at the same limit as the
@@ -66,6 +82,8 @@ struct RollingSpringHistory {
 struct EpsdRolling {
   static constexpr std::string_view name = "epsd_rolling";
   using History = RollingSpringHistory;
+  template <class R>
+  using HistoryOf = BasicRollingSpringHistory<R>;
   double damping_ratio = 0.3;  ///< eta_r, of critical (Ai et al.'s choice)
   double stiffness_factor = 2.25;  ///< k_r / (mu_r^2 k_n) (Ai et al.; Iwashita & Oda 1998's form)
 
@@ -78,29 +96,33 @@ struct EpsdRolling {
     require("EpsdRolling.stiffness_factor", stiffness_factor, Range::positive());
     return {m.rolling, damping_ratio, stiffness_factor};
   }
-  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
-    if (p.mu_r == 0.0 || g.overlap <= 0.0) {
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>& nf,
+                                        BasicRollingSpringHistory<R>& h) const noexcept {
+    using V = BasicVec3<R>;
+    const auto open = g.overlap <= 0.0;
+    if (p.mu_r == 0.0 || lanes::all(open)) {
       h.torque = {};
       return {};
     }
-    const Vec3 w_r = g.w_rel - dot(g.w_rel, g.n) * g.n;
+    const V w_r = g.w_rel - dot(g.w_rel, g.n) * g.n;
     // the stored torque lies in last step's contact plane: turn it into this one, keeping its
     // size at every turn (the study runs of docs/thesis-comparison.md were made so)
-    Vec3 m = detail::turn_into_plane(h.torque, g.n, 0.0);
-    double k_r = p.factor * p.mu_r * p.mu_r * nf.elastic / g.overlap;
-    const double k_cap = 0.25 / (g.inv_inertia * g.dt * g.dt);  // spinning in place: w dt = 0.5
-    if (k_r > k_cap) k_r = k_cap;
+    V m = detail::turn_into_plane(h.torque, g.n, 0.0);
+    R k_r = p.factor * p.mu_r * p.mu_r * nf.elastic / g.overlap;
+    const R k_cap = 0.25 / (g.inv_inertia * g.dt * g.dt);  // spinning in place: w dt = 0.5
+    k_r = lanes::select(k_r > k_cap, k_cap, k_r);
     m -= (k_r * g.dt) * w_r;
-    const double m_max = p.mu_r * nf.elastic;
-    const double m2 = norm2(m);
-    if (m2 >= m_max * m_max) {  // fully mobilised: rolls on at the limit, no dashpot
-      if (m2 > 0.0) m *= m_max / std::sqrt(m2);
-      h.torque = m;
-      return m;
-    }
-    h.torque = m;
-    const double i_r = 3.5 / g.inv_inertia;  // solid spheres: I + m R^2 = 3.5 I
-    return m - (p.eta * 2.0 * std::sqrt(i_r * k_r)) * w_r;
+    const R m_max = p.mu_r * nf.elastic;
+    const R m2 = norm2(m);
+    const auto mobilised = m2 >= m_max * m_max;  // rolls on at the limit, no dashpot
+    const auto shrink = mobilised && m2 > 0.0;
+    if (lanes::any(shrink)) m = lanes::select(shrink, m * (m_max / lanes::sqrt(lanes::select(shrink, m2, 1.0))), m);
+    h.torque = lanes::select(open, V{}, m);
+    if (lanes::all(mobilised || open)) return h.torque;
+    const R i_r = 3.5 / g.inv_inertia;  // solid spheres: I + m R^2 = 3.5 I
+    const V elastic = m - (p.eta * 2.0 * lanes::sqrt(i_r * k_r)) * w_r;
+    return lanes::select(open, V{}, lanes::select(mobilised, m, elastic));
   }
 };
 

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <numbers>
 #include <string_view>
+#include <type_traits>
 
 #include "../core/error.hpp"
+#include "../core/lanes.hpp"
 #include "../core/material.hpp"
 #include "geometry.hpp"
 
@@ -59,11 +61,17 @@ struct TemperatureBond {
   static constexpr std::string_view name = "temperature_bond";
 
   /// Per contact: the neck radius x, m. Zero is a fresh contact. Symmetric in the pair.
-  struct History {
-    double neck = 0.0;  ///< x, m
-    constexpr History flipped() const noexcept { return *this; }
-    friend constexpr bool operator==(const History&, const History&) = default;
+  template <class R>
+  struct BasicHistory {
+    R neck = R(0);  ///< x, m
+    constexpr BasicHistory flipped() const noexcept { return *this; }
+    friend constexpr bool operator==(const BasicHistory& a, const BasicHistory& b) noexcept
+      requires std::is_same_v<R, double>
+    { return a.neck == b.neck; }
   };
+  using History = BasicHistory<double>;
+  template <class R>
+  using HistoryOf = BasicHistory<R>;
 
   double critical_temperature = 1223.15;  ///< T_c, K (950 C); no growth at or below it
   double activation_energy = 2.5e5;       ///< Q, J/mol (of the order of iron's lattice self-diffusion, 250-280 kJ/mol)
@@ -118,16 +126,19 @@ struct TemperatureBond {
   /// Grows the neck over the step (only while touching: the solver calls cohesion laws for
   /// contacts with overlap > 0 and zeroes the history when the contact opens) and returns the
   /// bridge's attraction, N.
-  BURDEN_INLINE double operator()(const Pair& p, const Geometry& g, const NormalForce&, History& h) const noexcept {
-    const double T = p.T_fixed > 0.0 ? p.T_fixed : g.temperature;
-    if (T > p.T_c) {
-      const double x_max = max_neck(p, g.r_eff);
-      if (h.neck < x_max) {
-        const double x2 = h.neck * h.neck + 2.0 * g.r_eff * growth_rate(p, T) * g.dt;
-        h.neck = std::min(x_max, std::sqrt(x2));
-      }
+  template <class R>
+  BURDEN_INLINE R operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>&,
+                             BasicHistory<R>& h) const noexcept {
+    const R T = p.T_fixed > 0.0 ? R(p.T_fixed) : g.temperature;
+    const R x_max = p.max_ratio * 2.0 * g.r_eff;  // max_neck
+    const auto grows = T > p.T_c && h.neck < x_max;
+    if (lanes::any(grows)) {
+      // growth_rate, where T > T_c
+      const R rate = p.K_c * lanes::exp(p.q_over_r * (1.0 / p.T_c - 1.0 / T));
+      const R x2 = h.neck * h.neck + 2.0 * g.r_eff * rate * g.dt;
+      h.neck = lanes::select(grows, lanes::min(x_max, lanes::sqrt(x2)), h.neck);
     }
-    return bond_force(p, h.neck);
+    return p.sigma_b * std::numbers::pi * h.neck * h.neck;  // bond_force
   }
 };
 

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <numbers>
 #include <string_view>
+#include <type_traits>
 
+#include "../core/lanes.hpp"
 #include "../core/material.hpp"
 #include "../core/vec3.hpp"
 #include "geometry.hpp"
@@ -21,27 +23,40 @@ struct NoHistory {
   constexpr NoHistory flipped() const noexcept { return {}; }
 };
 
+/// A law's history for number type R (core/lanes.hpp): L::HistoryOf<R> where the law declares it,
+/// its History for double. A law without HistoryOf runs one contact at a time only.
+template <class L, class R>
+struct history_of {};
+template <class L>
+  requires requires { typename L::History; }
+struct history_of<L, double> { using type = typename L::History; };
+template <class L, class R>
+  requires(!std::is_same_v<R, double>) && requires { typename L::template HistoryOf<R>; }
+struct history_of<L, R> { using type = typename L::template HistoryOf<R>; };
+template <class L, class R>
+using history_of_t = typename history_of<L, R>::type;
+
 /// Tangential displacement history kept for each contact (24 bytes). Seen from the other
 /// particle the displacement points the other way.
-struct TangentialHistory {
-  Vec3 disp;
-  constexpr TangentialHistory flipped() const noexcept { return {-disp}; }
+template <class R>
+struct BasicTangentialHistory {
+  BasicVec3<R> disp;
+  constexpr BasicTangentialHistory flipped() const noexcept { return {-disp}; }
 };
+using TangentialHistory = BasicTangentialHistory<double>;
 
 namespace detail {
 /// Turn a vector stored in last step's contact plane (a history: a displacement, a torque) into
 /// the plane normal to n, keeping its length where the plane turned by more than sqrt(min_turn2)
 /// rad: below that, projecting shortens it by under min_turn2 / 2, and the sqrt is saved.
-BURDEN_INLINE Vec3 turn_into_plane(Vec3 d, const Vec3& n, double min_turn2) noexcept {
-  const double dn = dot(d, n);
-  if (dn != 0.0) {
-    const double len2 = norm2(d);
-    d -= dn * n;
-    if (dn * dn > min_turn2 * len2) {
-      const double proj2 = norm2(d);
-      if (proj2 > 0.0) d *= std::sqrt(len2 / proj2);
-    }
-  }
+template <class R>
+BURDEN_INLINE BasicVec3<R> turn_into_plane(BasicVec3<R> d, const BasicVec3<R>& n, double min_turn2) noexcept {
+  const R dn = dot(d, n);
+  const R len2 = norm2(d);
+  d -= dn * n;
+  const R proj2 = norm2(d);
+  const auto restore = dn * dn > min_turn2 * len2 && proj2 > 0.0;
+  if (lanes::any(restore)) d *= lanes::select(restore, lanes::sqrt(len2 / lanes::select(restore, proj2, 1.0)), 1.0);
   return d;
 }
 
@@ -49,7 +64,8 @@ BURDEN_INLINE Vec3 turn_into_plane(Vec3 d, const Vec3& n, double min_turn2) noex
 /// keeping its length (the contact plane rotates as the pair rolls over each other). The plane
 /// turns by a tiny angle per step: restoring the length only past 1e-5 rad (a shortening of
 /// 5e-11) keeps it to 1e-7 over a 2,000-step contact at the cost of a rare sqrt.
-BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
+template <class R>
+BURDEN_INLINE BasicVec3<R> advance_displacement(const BasicVec3<R>& d, const BasicGeometry<R>& g) noexcept {
   return turn_into_plane(d, g.n, 1e-10) + g.dt * g.v_t;
 }
 }  // namespace detail
@@ -58,9 +74,15 @@ BURDEN_INLINE Vec3 advance_displacement(Vec3 d, const Geometry& g) noexcept {
 struct NoTangential {
   static constexpr std::string_view name = "frictionless";
   using History = NoHistory;
+  template <class R>
+  using HistoryOf = NoHistory;
   struct Pair {};
   Pair pair(const MaterialPair&) const { return {}; }
-  BURDEN_INLINE Vec3 operator()(const Pair&, const Geometry&, const NormalForce&, History&) const noexcept { return {}; }
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair&, const BasicGeometry<R>&, const BasicNormalForce<R>&,
+                                        History&) const noexcept {
+    return {};
+  }
 };
 
 /// The thesis's tangential law (Table 3.1; Zhu et al. 2007, after Mindlin & Deresiewicz):
@@ -72,6 +94,8 @@ struct NoTangential {
 struct ThesisTangential {
   static constexpr std::string_view name = "thesis_tangential";
   using History = TangentialHistory;
+  template <class R>
+  using HistoryOf = BasicTangentialHistory<R>;
   double damping = -1.0;  ///< c_t; negative means "same as the normal law's c_n"
 
   struct Pair {
@@ -83,33 +107,38 @@ struct ThesisTangential {
     return {m.friction, (2.0 - m.poisson) / (2.0 * (1.0 - m.poisson)),
             damping >= 0 ? damping : hertz_damping_from_restitution(m.restitution)};
   }
-  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
-    const double s_max = p.mu * g.overlap * p.s_ratio;
-    Vec3 d = detail::advance_displacement(h.disp, g);
-    const double s2 = norm2(d);
-    const double f_max = p.mu * nf.elastic;
-    if (s_max <= 0.0 || s2 == 0.0) {
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>& nf,
+                                        BasicTangentialHistory<R>& h) const noexcept {
+    using V = BasicVec3<R>;
+    const R s_max = p.mu * g.overlap * p.s_ratio;
+    const V d = detail::advance_displacement(h.disp, g);
+    const R s2 = norm2(d);
+    const R f_max = p.mu * nf.elastic;
+    const auto idle = s_max <= 0.0 || s2 == 0.0;  // no spring to load: no force
+    if (lanes::all(idle)) {
       h.disp = d;
       return {};
     }
-    const double s = std::sqrt(s2);
-    const double inv_smax = 1.0 / s_max;  // off the critical path: s_max is known early
-    const double q = s * inv_smax;        // s / s_max
-    const Vec3 t = (1.0 / s) * d;
-    if (q >= 1.0) {  // gross sliding: Coulomb, displacement held at the limit
-      h.disp = s_max * t;
-      return f_max * t;
-    }
-    h.disp = d;
-    const double r = 1.0 - q;
-    const double sr = std::sqrt(r);
-    const double f_el = f_max * (1.0 - r * sr);
-    const double c = p.c_t * std::sqrt(6.0 * p.mu * g.m_eff * nf.elastic * sr * inv_smax);
-    Vec3 f = f_el * t + c * g.v_t;
-    const double fn2 = norm2(f);
-    if (fn2 > f_max * f_max) f *= f_max / std::sqrt(fn2);
-    return f;
-  }};
+    const R s = lanes::sqrt(lanes::select(idle, 1.0, s2));
+    const R inv_smax = 1.0 / lanes::select(idle, 1.0, s_max);  // off the critical path: s_max is known early
+    const R q = s * inv_smax;                                   // s / s_max
+    const V t = (1.0 / s) * d;
+    const auto slide = q >= 1.0 && !idle;  // gross sliding: Coulomb, displacement held at the limit
+    const V slid = s_max * t;
+    h.disp = lanes::select(slide, slid, d);
+    if (lanes::all(slide)) return f_max * t;
+    const R r = lanes::select(slide, 0.0, 1.0 - q);
+    const R sr = lanes::sqrt(r);
+    const R f_el = f_max * (1.0 - r * sr);
+    const R c = p.c_t * lanes::sqrt(6.0 * p.mu * g.m_eff * nf.elastic * sr * inv_smax);
+    V f = f_el * t + c * g.v_t;
+    const R fn2 = norm2(f);
+    const auto cap = fn2 > f_max * f_max;
+    if (lanes::any(cap)) f *= lanes::select(cap, f_max / lanes::sqrt(lanes::select(cap, fn2, 1.0)), 1.0);
+    return lanes::select(idle, V{}, lanes::select(slide, f_max * t, f));
+  }
+};
 
 /// Linear-history Mindlin law (Mindlin 1949; as in LAMMPS `tangential mindlin` and EDEM's
 /// Hertz-Mindlin): k_t = 8 G* a, a = sqrt(R* d_n); f = k_t s + gamma_t v_t with
@@ -121,6 +150,8 @@ struct ThesisTangential {
 struct MindlinTangential {
   static constexpr std::string_view name = "mindlin";
   using History = TangentialHistory;
+  template <class R>
+  using HistoryOf = BasicTangentialHistory<R>;
 
   struct Pair {
     double G_star, mu, beta;
@@ -129,16 +160,21 @@ struct MindlinTangential {
     const double l = std::log(m.restitution);
     return {m.G_star, m.friction, l == 0.0 ? 0.0 : -l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi)};
   }
-  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
-    const double k_t = 8.0 * p.G_star * nf.contact_radius;
-    const double gamma = 2.0 * 0.9128709291752769 * p.beta * std::sqrt(k_t * g.m_eff);  // 2 sqrt(5/6)
-    Vec3 d = detail::advance_displacement(h.disp, g);
-    Vec3 f = k_t * d + gamma * g.v_t;
-    const double f_max = p.mu * nf.total;
-    const double f2 = norm2(f);
-    if (f2 > f_max * f_max) {
-      f *= (f2 > 0 ? f_max / std::sqrt(f2) : 0.0);
-      d = k_t > 0 ? (1.0 / k_t) * f : Vec3{};
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>& nf,
+                                        BasicTangentialHistory<R>& h) const noexcept {
+    using V = BasicVec3<R>;
+    const R k_t = 8.0 * p.G_star * nf.contact_radius;
+    const R gamma = 2.0 * 0.9128709291752769 * p.beta * lanes::sqrt(k_t * g.m_eff);  // 2 sqrt(5/6)
+    V d = detail::advance_displacement(h.disp, g);
+    V f = k_t * d + gamma * g.v_t;
+    const R f_max = p.mu * nf.total;
+    const R f2 = norm2(f);
+    const auto cap = f2 > f_max * f_max;  // then f2 > 0 too
+    if (lanes::any(cap)) {
+      f = lanes::select(cap, f * (f_max / lanes::sqrt(lanes::select(cap, f2, 1.0))), f);
+      const auto stiff = k_t > 0.0;
+      d = lanes::select(cap, lanes::select(stiff, (1.0 / lanes::select(stiff, k_t, 1.0)) * f, V{}), d);
     }
     h.disp = d;
     return f;
@@ -151,6 +187,8 @@ struct MindlinTangential {
 struct LinearHistoryTangential {
   static constexpr std::string_view name = "linear_history";
   using History = TangentialHistory;
+  template <class R>
+  using HistoryOf = BasicTangentialHistory<R>;
   double stiffness = 2e5 * 2.0 / 7.0;  ///< k_t (LAMMPS default 2/7 k_n)
   bool hertz_scaled = true;
 
@@ -162,14 +200,17 @@ struct LinearHistoryTangential {
     require("LinearHistoryTangential.stiffness", stiffness, Range::positive());
     return {stiffness, m.friction, hertz_scaled};
   }
-  BURDEN_INLINE Vec3 operator()(const Pair& p, const Geometry& g, const NormalForce& nf, History& h) const noexcept {
-    const double k = p.scaled ? p.k_t * nf.contact_radius : p.k_t;
-    Vec3 d = detail::advance_displacement(h.disp, g);
-    Vec3 f = k * d;
-    const double f_max = p.mu * nf.total;
-    const double f2 = norm2(f);
-    if (f2 > f_max * f_max) {
-      const double s = f2 > 0 ? f_max / std::sqrt(f2) : 0.0;
+  template <class R>
+  BURDEN_INLINE BasicVec3<R> operator()(const Pair& p, const BasicGeometry<R>& g, const BasicNormalForce<R>& nf,
+                                        BasicTangentialHistory<R>& h) const noexcept {
+    const R k = p.scaled ? R(p.k_t * nf.contact_radius) : R(p.k_t);
+    BasicVec3<R> d = detail::advance_displacement(h.disp, g);
+    BasicVec3<R> f = k * d;
+    const R f_max = p.mu * nf.total;
+    const R f2 = norm2(f);
+    const auto cap = f2 > f_max * f_max;  // then f2 > 0 too
+    if (lanes::any(cap)) {
+      const R s = lanes::select(cap, f_max / lanes::sqrt(lanes::select(cap, f2, 1.0)), 1.0);
       f *= s;
       d *= s;
     }

@@ -60,6 +60,14 @@ class NeighborList {
   std::vector<std::uint32_t> wall_index;
   HistoryArray<History> wall_history;
 
+  // Derived from offset and partner by index_pairs() after every build and load (never saved):
+  // the owner i of each pair k, and the transpose, the pairs whose partner is j, in increasing k:
+  // rev_pair[rev_offset[j] .. rev_offset[j+1]). They let the force loop run over pairs in any
+  // grouping and then sum each particle's forces in one fixed order.
+  std::vector<std::uint32_t> owner;
+  std::vector<std::uint32_t> rev_offset;
+  std::vector<std::uint32_t> rev_pair;
+
   std::size_t pair_count() const noexcept { return partner.size(); }
   std::size_t wall_pair_count() const noexcept { return wall_particle.size(); }
   std::uint64_t builds() const noexcept { return builds_; }
@@ -112,6 +120,21 @@ class NeighborList {
     }
     x_build_ = x;
     ++builds_;
+    index_pairs();
+  }
+
+  /// Rebuilds owner and the transpose from offset and partner (a counting sort: O(n + pairs)).
+  void index_pairs() {
+    const std::size_t n = offset.empty() ? 0 : offset.size() - 1;
+    owner.resize(partner.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = offset[i]; k < offset[i + 1]; ++k) owner[k] = static_cast<std::uint32_t>(i);
+    rev_offset.assign(n + 1, 0);
+    for (const std::uint32_t j : partner) ++rev_offset[j + 1];
+    for (std::size_t j = 0; j < n; ++j) rev_offset[j + 1] += rev_offset[j];
+    rev_pair.resize(partner.size());
+    std::vector<std::uint32_t> fill(rev_offset.begin(), rev_offset.end() - (n ? 1 : 0));
+    for (std::size_t k = 0; k < partner.size(); ++k) rev_pair[fill[partner[k]]++] = static_cast<std::uint32_t>(k);
   }
 
   /// Positions at the last build: the solver rebuilds once some particle has moved more than half
@@ -146,6 +169,9 @@ class NeighborList {
     }
     if (offset.empty() ? !partner.empty() : offset.back() != partner.size())
       in.fail("the pair list's offsets do not match its " + std::to_string(partner.size()) + " partners");
+    for (const std::uint32_t j : partner)
+      if (j + 1 >= offset.size()) in.fail("a pair's partner " + std::to_string(j) + " is beyond the list's particles");
+    index_pairs();
   }
 
   /// A pair's key: (lower id, higher id); a wall pair's: (particle id, wall index).
