@@ -930,13 +930,16 @@ class Solver {
     const R rs = a.r + b.r;
     contact::BasicGeometry<R> g;
     g.overlap = rs - dist;
-    // the contact's arithmetic is one long chain of sqrt and div: keep divisions off it
+    // one division for three (the divider's throughput bounds the vector pass): 1/|d|,
+    // R* = R_i R_j / (R_i + R_j) and m* = 1 / (1/m_i + 1/m_j)
     const auto apart = dist > 0.0;
-    g.n = lanes::select(apart, (1.0 / lanes::select(apart, dist, 1.0)) * d, BasicVec3<R>{R(1), R(0), R(0)});
+    const R dd = lanes::select(apart, dist, 1.0), im = a.inv_mass + b.inv_mass;
+    const R q = 1.0 / (dd * rs * im);
+    g.n = lanes::select(apart, (rs * im * q) * d, BasicVec3<R>{R(1), R(0), R(0)});
     ai = a.r - 0.5 * g.overlap;
     aj = b.r - 0.5 * g.overlap;
-    g.r_eff = a.r * b.r / rs;
-    g.m_eff = 1.0 / (a.inv_mass + b.inv_mass);
+    g.r_eff = a.r * b.r * (dd * im * q);
+    g.m_eff = dd * rs * q;
     g.inv_inertia = a.inv_inertia + b.inv_inertia;
     g.v_rel = b.v - a.v - cross(ai * a.w + aj * b.w, g.n);
     g.v_n = dot(g.v_rel, g.n);
@@ -1139,24 +1142,62 @@ class Solver {
     for (std::size_t i = static_cast<std::size_t>(listed); i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
   }
 
-  void wall_forces() noexcept {
-    const std::size_t nm = materials_.size();
-    for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
-      const std::uint32_t i = lists_.wall_particle[k];
-      contact::Geometry g;
-      if (!wall_geometry(i, lists_.wall_index[k], g)) {
-        if constexpr (law_type::has_history)
-          if (!is_zero(lists_.wall_history[k])) lists_.wall_history[k] = history_type{};
-        continue;
+  /// Particle-wall contacts, one at a time, in list order (sorted by particle). Threaded, each wall
+  /// pair's force and torque go to a scratch array first and are added in list order after, so
+  /// the forces do not depend on the thread count.
+  void wall_forces(bool par) noexcept {
+    const std::size_t nw = lists_.wall_pair_count();
+    if (!par) {
+      for (std::size_t k = 0; k < nw; ++k) {
+        Vec3 f, t;
+        if (wall_pair(k, f, t, stats_)) {
+          p_.f[lists_.wall_particle[k]] += f;
+          p_.torque[lists_.wall_particle[k]] += t;
+        }
       }
-      const auto& pp = pair_tab_[p_.material[i] * nm + walls_.material(lists_.wall_index[k])];
-      const contact::Result res = law_(pp, g, lists_.wall_history[k]);
-      p_.f[i] += res.force;
-      p_.torque[i] += (p_.radius[i] - 0.5 * g.overlap) * cross(g.n, res.tangential) + res.torque;
-      ++stats_.wall_contacts;
-      stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, 0.5 * g.overlap / p_.radius[i]);
+      return;
+    }
+    wall_out_.resize(2 * nw);
+#if BURDEN_OMP
+#pragma omp parallel num_threads(threads_used())
+    {
+      ContactStats local;
+#pragma omp for schedule(static)
+      for (long k = 0; k < static_cast<long>(nw); ++k) {
+        Vec3& f = wall_out_[2 * static_cast<std::size_t>(k)];
+        Vec3& t = wall_out_[2 * static_cast<std::size_t>(k) + 1];
+        if (!wall_pair(static_cast<std::size_t>(k), f, t, local)) f = t = Vec3{};
+      }
+#pragma omp critical(burden_contact_stats)
+      {
+        stats_.wall_contacts += local.wall_contacts;
+        stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
+      }
+    }
+#endif
+    for (std::size_t k = 0; k < nw; ++k) {
+      p_.f[lists_.wall_particle[k]] += wall_out_[2 * k];
+      p_.torque[lists_.wall_particle[k]] += wall_out_[2 * k + 1];
     }
   }
+  /// Wall pair k: false where the particle does not touch the wall (its history zeroed).
+  BURDEN_INLINE bool wall_pair(std::size_t k, Vec3& f, Vec3& t, ContactStats& st) noexcept {
+    const std::uint32_t i = lists_.wall_particle[k];
+    contact::Geometry g;
+    if (!wall_geometry(i, lists_.wall_index[k], g)) {
+      if constexpr (law_type::has_history)
+        if (!is_zero(lists_.wall_history[k])) lists_.wall_history[k] = history_type{};
+      return false;
+    }
+    const auto& pp = pair_tab_[p_.material[i] * materials_.size() + walls_.material(lists_.wall_index[k])];
+    const contact::Result res = law_(pp, g, lists_.wall_history[k]);
+    f = res.force;
+    t = (p_.radius[i] - 0.5 * g.overlap) * cross(g.n, res.tangential) + res.torque;
+    ++st.wall_contacts;
+    st.max_overlap_ratio = std::max(st.max_overlap_ratio, 0.5 * g.overlap / p_.radius[i]);
+    return true;
+  }
+
 
   void compute_forces() {
     stats_ = {};
@@ -1172,7 +1213,7 @@ class Solver {
       pair_pass<double>(par);
       sum_pass<1>(par);
     }
-    wall_forces();
+    wall_forces(par);
   }
 
   void keep_good_state() {
@@ -1218,6 +1259,7 @@ class Solver {
   std::vector<double> scene_rmin_, scene_rmax_;  ///< parallel/ only: the whole domain's sizes
   std::vector<std::string> warnings_;
   PairOut pair_out_;  ///< pass 1's per-pair forces and torques (scratch, rebuilt every step)
+  std::vector<Vec3> wall_out_;  ///< threaded wall pairs' force and torque (scratch)
   std::optional<GoodState> good_;
   std::function<bool(bool)> exchange_;  ///< parallel/ only
   std::function<void()> settle_;        ///< parallel/ only: the ranks agree on failures

@@ -48,9 +48,11 @@ struct ConstantRolling {
     if (p.mu_r == 0.0 || lanes::all(still)) return {};
     const R w = lanes::sqrt(lanes::select(still, 1.0, w2));
     const R mag = p.mu_r * nf.elastic;
+    const R spin = g.dt * g.inv_inertia;  // the spin change a unit torque makes in one step
+    const R inv = 1.0 / (w * spin);       // one division for 1/w and 1/spin
     // would this torque reverse the relative spin within the step? then just stop it
-    const auto stops = mag * g.dt * g.inv_inertia > w;
-    const V brake = lanes::select(stops, (-1.0 / (g.dt * g.inv_inertia)) * g.w_rel, (-mag / w) * g.w_rel);
+    const auto stops = mag * spin > w;
+    const V brake = lanes::select(stops, (-(w * inv)) * g.w_rel, (-(mag * spin * inv)) * g.w_rel);
     return lanes::select(still, V{}, brake);
   }
 };

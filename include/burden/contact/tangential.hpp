@@ -121,9 +121,11 @@ struct ThesisTangential {
       return {};
     }
     const R s = lanes::sqrt(lanes::select(idle, 1.0, s2));
-    const R inv_smax = 1.0 / lanes::select(idle, 1.0, s_max);  // off the critical path: s_max is known early
-    const R q = s * inv_smax;                                   // s / s_max
-    const V t = (1.0 / s) * d;
+    const R sm = lanes::select(idle, 1.0, s_max);
+    const R inv = 1.0 / (s * sm);  // one division for 1/s and 1/s_max
+    const R inv_smax = s * inv;
+    const R q = s * inv_smax;  // s / s_max
+    const V t = (sm * inv) * d;
     const auto slide = q >= 1.0 && !idle;  // gross sliding: Coulomb, displacement held at the limit
     const V slid = s_max * t;
     h.disp = lanes::select(slide, slid, d);
