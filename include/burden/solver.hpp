@@ -1087,30 +1087,6 @@ class Solver {
       st.max_overlap_ratio = lanes::hmax(lanes::select(deeper, g.overlap / rs, st.max_overlap_ratio));
   }
 
-  /// Pass 1 over every listed pair, a batch of width<R> at a time (threaded over batches).
-  template <class R>
-  void pair_pass(bool par) {
-    constexpr std::size_t W = lanes::width<R>;
-    const long batches = static_cast<long>((lists_.pair_count() + W - 1) / W);
-    if (!par) {
-      for (long b = 0; b < batches; ++b) pair_batch<R>(static_cast<std::size_t>(b) * W, stats_);
-      return;
-    }
-#if BURDEN_OMP
-#pragma omp parallel num_threads(threads_used())
-    {
-      ContactStats local;  // per thread: a shared array of them would bounce one cache line
-#pragma omp for schedule(static)
-      for (long b = 0; b < batches; ++b) pair_batch<R>(static_cast<std::size_t>(b) * W, local);
-#pragma omp critical(burden_contact_stats)
-      {  // integer sum and max: the same in any order
-        stats_.contacts += local.contacts;
-        stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
-      }
-    }
-#endif
-  }
-
   /// Pass 2 for particle i: its own pairs in list order, then those it is the partner of (pass 1
   /// ran W lanes wide).
   template <std::size_t W>
@@ -1130,16 +1106,71 @@ class Solver {
     p_.f[i] = f;
     p_.torque[i] = t;
   }
-  template <std::size_t W>
-  void sum_pass(bool par) noexcept {
-    const std::size_t n = p_.size();
-    const long listed = static_cast<long>(std::min(n, lists_.offset.empty() ? 0 : lists_.offset.size() - 1));
+  /// Both passes, interleaved in chunks so that pass 2 reads what pass 1 wrote while it is still in
+  /// the cache: a particle's forces are complete once its own pairs are done (its partners' pairs
+  /// come earlier in the list: the partner of a listed pair has the higher slot). Threads take
+  /// contiguous ranges of batches; a particle with a pair in another thread's range is summed after
+  /// they all finish. The sums' order is fixed either way.
+  template <class R>
+  void force_passes(bool par) {
+    constexpr std::size_t W = lanes::width<R>;
+    constexpr std::size_t chunk = 2048 / W;  // batches: ~150 kB of pass-1 output
+    const std::size_t np = lists_.pair_count(), nb = (np + W - 1) / W, n = p_.size();
+    const std::size_t listed = std::min(n, lists_.offset.empty() ? 0 : lists_.offset.size() - 1);
+    const auto& off = lists_.offset;
+    auto range = [&](int t, int nt, std::size_t& b0, std::size_t& b1, std::size_t& j0, std::size_t& j1) {
+      b0 = nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+      b1 = nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+      auto first_at = [&](std::size_t k) {
+        return static_cast<std::size_t>(std::lower_bound(off.begin(), off.begin() + static_cast<long>(listed), k) - off.begin());
+      };
+      j0 = t == 0 ? 0 : first_at(std::min(b0 * W, np));
+      j1 = t + 1 == nt ? listed : first_at(std::min(b1 * W, np));
+    };
+    auto work = [&](int t, int nt, ContactStats& st, bool finish) {
+      std::size_t b0, b1, j0, j1;
+      range(t, nt, b0, b1, j0, j1);
+      const std::size_t k0 = std::min(b0 * W, np), k1 = std::min(b1 * W, np);
+      // whether all of j's pairs lie in this range (then it is summed here, as soon as they are done)
+      auto local = [&](std::size_t j) {
+        const std::uint32_t r = lists_.rev_offset[j];
+        return off[j + 1] <= k1 && (r == lists_.rev_offset[j + 1] || lists_.rev_pair[r] >= k0);
+      };
+      if (finish) {
+        for (std::size_t j = j0; j < j1; ++j)
+          if (!local(j)) sum_pair_forces<W>(j);
+        return;
+      }
+      std::size_t j = j0;
+      for (std::size_t b = b0; b < b1 || j < j1;) {
+        const std::size_t bend = std::min(b + chunk, b1);
+        for (; b < bend; ++b) pair_batch<R>(b * W, st);
+        const std::size_t done = std::min(b * W, np);
+        for (; j < j1 && off[j + 1] <= done; ++j)
+          if (local(j)) sum_pair_forces<W>(j);
+        if (b >= b1) break;
+      }
+    };
+    if (!par) {
+      work(0, 1, stats_, false);
+    } else {
 #if BURDEN_OMP
-#pragma omp parallel for schedule(static) if (par) num_threads(threads_used())
+#pragma omp parallel num_threads(threads_used())
+      {
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+        ContactStats local;  // per thread: a shared array of them would bounce one cache line
+        work(t, nt, local, false);
+#pragma omp barrier
+        work(t, nt, local, true);
+#pragma omp critical(burden_contact_stats)
+        {  // integer sum and max: the same in any order
+          stats_.contacts += local.contacts;
+          stats_.max_overlap_ratio = std::max(stats_.max_overlap_ratio, local.max_overlap_ratio);
+        }
+      }
 #endif
-    for (long i = 0; i < listed; ++i) sum_pair_forces<W>(static_cast<std::size_t>(i));
-    (void)par;
-    for (std::size_t i = static_cast<std::size_t>(listed); i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
+    }
+    for (std::size_t i = listed; i < n; ++i) p_.f[i] = p_.torque[i] = Vec3{};
   }
 
   /// Particle-wall contacts, one at a time, in list order (sorted by particle). Threaded, each wall
@@ -1203,15 +1234,11 @@ class Solver {
     stats_ = {};
     pair_out_.resize(lists_.pair_count());
     const bool par = threaded();
-    constexpr std::size_t L = lanes::width<lanes::Lane>;
-    if (lane_law && settings_.simd) {
-      if constexpr (lane_law) {
-        pair_pass<lanes::Lane>(par);
-        sum_pass<L>(par);
-      }
+    if constexpr (lane_law) {
+      if (settings_.simd) force_passes<lanes::Lane>(par);
+      else force_passes<double>(par);
     } else {
-      pair_pass<double>(par);
-      sum_pass<1>(par);
+      force_passes<double>(par);
     }
     wall_forces(par);
   }
