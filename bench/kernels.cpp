@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <burden/burden.hpp>
+#include <burden/contact/batch.hpp>
 
 #include <type_traits>
 #include <vector>
@@ -121,6 +122,45 @@ void run_composed(benchmark::State& state) {
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// The composed law on lanes (core/lanes.hpp): the batch packed into lane vectors once, then each
+/// iteration evaluates it a vector of contacts at a time from the same histories.
+template <class Law>
+void run_composed_lanes(benchmark::State& state) {
+  using lanes::Lane;
+  constexpr std::size_t W = lanes::width<Lane>;
+  const Law law{};
+  const auto p = law.pair(thesis_pair());
+  const Batch& b = batch();
+  const std::size_t nb = b.g.size() / W;
+  std::vector<BasicGeometry<Lane>> g(nb);
+  std::vector<typename Law::History> start(b.g.size());
+  if constexpr (Law::has_history)
+    for (std::size_t k = 0; k < b.g.size(); ++k) start[k].tangential = b.h[k];
+  std::vector<typename Law::template HistoryOf<Lane>> hstart(nb);
+  for (std::size_t q = 0; q < nb; ++q) {
+    auto s = [&](double Geometry::*f) { return lanes::generate<Lane>([&](std::size_t l) { return b.g[q * W + l].*f; }); };
+    auto v = [&](Vec3 Geometry::*f) {
+      return BasicVec3<Lane>{lanes::generate<Lane>([&](std::size_t l) { return (b.g[q * W + l].*f).x; }),
+                             lanes::generate<Lane>([&](std::size_t l) { return (b.g[q * W + l].*f).y; }),
+                             lanes::generate<Lane>([&](std::size_t l) { return (b.g[q * W + l].*f).z; })};
+    };
+    g[q] = {s(&Geometry::overlap), v(&Geometry::n), s(&Geometry::r_eff), s(&Geometry::m_eff), s(&Geometry::inv_inertia),
+            v(&Geometry::v_rel), s(&Geometry::v_n), v(&Geometry::v_t), v(&Geometry::w_rel), s(&Geometry::dt),
+            s(&Geometry::temperature)};
+    if constexpr (Law::has_history) load_lanes<Lane>(&start[q * W], W, hstart[q]);
+  }
+  auto hist = hstart;
+  for (auto _ : state) {
+    state.PauseTiming();
+    hist = hstart;
+    state.ResumeTiming();
+    for (std::size_t q = 0; q < nb; ++q) benchmark::DoNotOptimize(law(p, g[q], hist[q]));
+  }
+  state.counters["lanes"] = static_cast<double>(W);
+  state.counters["ns_per_contact"] = benchmark::Counter(static_cast<double>(state.iterations() * nb * W) * 1e-9,
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_Normal_HertzDamped(benchmark::State& s) { run_normal<HertzDamped>(s); }
 void BM_Normal_LinearSpringDashpot(benchmark::State& s) { run_normal<LinearSpringDashpot>(s); }
 void BM_Tangential_Thesis(benchmark::State& s) { run_slot<ThesisTangential>(s); }
@@ -143,6 +183,14 @@ BENCHMARK(BM_Cohesion_SimplifiedJKR);
 BENCHMARK(BM_Composed_ThesisLaw);
 BENCHMARK(BM_Composed_ThesisEpsd);
 BENCHMARK(BM_Composed_HertzMindlinRollingSJKR);
+void BM_ComposedLanes_ThesisLaw(benchmark::State& s) { run_composed_lanes<ThesisLaw>(s); }
+void BM_ComposedLanes_ThesisEpsd(benchmark::State& s) { run_composed_lanes<Law<HertzDamped, ThesisTangential, EpsdRolling>>(s); }
+void BM_ComposedLanes_HertzMindlinRollingSJKR(benchmark::State& s) {
+  run_composed_lanes<Law<HertzDamped, MindlinTangential, ConstantRolling, SimplifiedJKR>>(s);
+}
+BENCHMARK(BM_ComposedLanes_ThesisLaw);
+BENCHMARK(BM_ComposedLanes_ThesisEpsd);
+BENCHMARK(BM_ComposedLanes_HertzMindlinRollingSJKR);
 
 }  // namespace
 
