@@ -8,6 +8,8 @@
 #include <burden/core/error.hpp>
 #include <burden/io/checkpoint.hpp>
 
+#include "option_checks.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstdio>
@@ -44,12 +46,12 @@ using OptionValues = std::vector<std::pair<std::string, std::string>>;
 
 /// The options that decide a run's results, each as given or its default: every option of `app`
 /// but those that only say how the run goes (--threads, --progress-seconds, the checkpoint
-/// options, and the driver's own `also_free`). Numbers are written back in one form ("20" and
+/// options, --check-options, and the driver's own `also_free`). Numbers are written back in one form ("20" and
 /// "2e1" are alike); a list's elements are joined by commas.
 inline OptionValues run_options(const CLI::App& app, const std::set<std::string>& also_free = {}) {
   static const std::set<std::string> how_it_runs = {"--help",           "--threads",        "--progress-seconds",
                                                     "--checkpoint-every", "--checkpoint-wall", "--checkpoint",
-                                                    "--restart"};
+                                                    "--restart",        "--check-options"};
   const auto canonical = [](const std::string& v) {
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
@@ -109,11 +111,29 @@ inline void check_run_options(const burden::io::CheckpointReader& r, const Optio
                                  "the run's own; only " + free + " may change):" + diffs);
 }
 
+/// --check-options: --checkpoint-every and --restart, where given.
+inline void add_checkpoint_settings(std::vector<std::pair<std::string, std::string>>& values,
+                                    const CheckpointOptions& o) {
+  if (!o.every.empty()) values.emplace_back("--checkpoint-every", o.every);
+  if (!o.restart.empty()) values.emplace_back("--restart", o.restart);
+}
+
 /// The four options; `restart_help` says what this driver's restart brings back.
 inline void add_checkpoint_options(CLI::App& app, CheckpointOptions& o, const std::string& restart_help) {
   app.add_option("--checkpoint-every", o.every,
-                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)");
-  app.add_option("--checkpoint-wall", o.wall, "write a checkpoint every so many wall-clock seconds");
+                 "write a checkpoint every so much simulated time (0.5 or 0.5s) or so many steps (2000steps)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {  // refused as it parses, not after the pour
+            try {
+              burden::io::CheckpointPolicy().set_every(v);
+            } catch (const burden::ParameterError& e) {
+              return e.what();
+            }
+            return {};
+          },
+          ">= 0 s or steps"));
+  app.add_option("--checkpoint-wall", o.wall, "write a checkpoint every so many wall-clock seconds (0: none)")
+      ->check(non_negative("s"))->capture_default_str();
   app.add_option("--checkpoint", o.path, "checkpoint file (default <out>/checkpoint.bin)");
   app.add_option("--restart", o.restart, restart_help);
 }
