@@ -87,7 +87,7 @@ int run(const Options& o) {
                                                    "gas_inlet_kg_s", "gas_pressure_drop_Pa", "gas_iterations"};
   const std::vector<std::string> fields_header = fields_csv_header();
   if (o.checkpoints.restart.empty()) {
-    study.pour();
+    pour(study, o);
   } else {
     io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
       examples::check_run_options(r, o.run_options, "rs_slot", free_on_restart);
@@ -428,8 +428,17 @@ int main(int argc, char** argv) {
                  "which begin at the restart");
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app, {"--discharge-time"});
+  o.named = examples::named_options(app);
   try {
     apply_preset(o);
+    if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured
+      with_slot_model(o, [&]<class Model>() {
+        scenes::SlotStudy<Model> study(study_settings(o), materials(o));
+        return 0;
+      });
+      print_settings(std::cout, app, o, "rs_slot");
+      return 0;
+    }
     return with_slot_model(o, [&]<class Model>() { return run<Model>(o); });
   } catch (const std::exception& e) {
     std::cerr << "rs_slot: error: " << e.what() << "\n";

@@ -75,7 +75,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
   const bool restarted = !o.checkpoints.restart.empty();
   if (!restarted) {
-    study.pour();
+    pour(study, o);
   } else {
     study.load(o.checkpoints.restart, [&](const io::CheckpointReader& r) {  // every rank
       examples::check_run_options(r, o.run_options, "rs_slot_ranks",
@@ -338,7 +338,8 @@ int main(int argc, char** argv) {
   int balance_every = 500;
   CLI::App app{"rs_slot_ranks: the COREX slot study (thesis ch. 4) on MPI ranks (mpirun -np N rs_slot_ranks ...)"};
   add_options(app, o);
-  app.add_option("--balance-every", balance_every, "steps between moves of the cuts (0: never)")->capture_default_str();
+  app.add_option("--balance-every", balance_every, "steps between moves of the cuts (0: never)")
+      ->check(examples::allowed<int>(Range::closed(0, 1e9)))->capture_default_str();
   examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, on any number of ranks, with the same options (all but "
                  "--threads, --progress-seconds, --balance-every, --discharge-time and the checkpoint options are checked against the "
@@ -353,8 +354,20 @@ int main(int argc, char** argv) {
     return world.rank() == 0 ? app.exit(e) : (e.get_exit_code());
   }
   o.run_options = examples::run_options(app, {"--balance-every", "--discharge-time"});
+  o.named = examples::named_options(app);
   try {
     apply_preset(o);
+    if (o.check_options) {  // the study as the run sets it up before its pour (the library's checks too)
+      parallel::DomainOptions opt;
+      opt.balance_every = balance_every;
+      with_slot_model(o, [&]<class Model>() {
+        scenes::DomainSlotStudy<Model, MpiComm> study(world, study_settings(o), materials(o), opt);
+        return 0;
+      });
+      if (world.rank() == 0) print_settings(std::cout, app, o, "rs_slot_ranks", {{"--balance-every", std::to_string(balance_every)}});
+      std::cout.flush();
+      return 0;
+    }
     return with_slot_model(o, [&]<class Model>() { return run<Model>(o, world, balance_every); });
   } catch (const std::exception& e) {
     std::cerr << "rs_slot_ranks (rank " << world.rank() << "): error: " << e.what() << "\n";

@@ -19,10 +19,12 @@
 #include <burden/scenes/slot_study.hpp>
 
 #include "checkpoint_options.hpp"
+#include "slot_checks.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -49,17 +51,12 @@ struct SlotGas {
 struct Options {
   std::string preset = "quick";
   std::string gas = "on";
-  std::size_t particles = 0;    // 0: from the preset
   double diameter = 0.06, density = 2500, youngs = 1e7, poisson = 0.3, friction = 0.3, restitution = 0.8;
   double rolling = 1e-3, wall_friction = 0.3;
   std::string rolling_law = "constant";
   double dt = 7.5e-5;
-  double width = 0, height = 0, screw = 0, opening = 0, taper = 0;
-  double rate = -1;             // kg/s; < 0: from the preset
+  double taper = 0;
   double along_screw = 0;       // share of the rate taken along the screws
-  double settle_time = -1, discharge_time = -1;
-  double snapshot_every = -1, average_window = -1;
-  std::vector<double> snapshot_times;  // s of discharge; empty: from the preset
   double inlet_velocity = 4.0, inlet_height = 0.6, inlet_width = 0.3, gas_temperature = 298.15;
   double gas_density = 1.2, gas_viscosity = 1.8e-5;
   int coupling_interval = 50;
@@ -68,11 +65,32 @@ struct Options {
   std::uint64_t seed = 1;
   std::string out = "rs_slot_out";
   double progress_seconds = 5;
+  bool check_options = false;  // --check-options: check and print the settings, do not run
+  std::set<std::string> named;  ///< the options on the command line: a refusal names one of them
   ::examples::CheckpointOptions checkpoints;
   ::examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
+
+  /// The options that default from the preset (or from other options), as the user gave them:
+  /// empty unless given, so that no value of theirs reads as "from the preset".
+  struct Given {
+    std::optional<std::size_t> particles;
+    std::optional<double> width, height, screw, opening;
+    std::optional<double> rate;  // kg/s
+    std::optional<double> settle_time, discharge_time, snapshot_every, average_window;
+  } given;
+  // what apply_preset resolves them to
+  std::size_t particles = 0;
+  double width = 0, height = 0, screw = 0, opening = 0;
+  double rate = 0;
+  double settle_time = 0, discharge_time = 0, snapshot_every = 0, average_window = 0;
+  std::vector<double> snapshot_times;  // s of discharge; empty: from the preset (CLI11 takes no empty list)
 };
 
-void apply_preset(Options& o) {
+inline scenes::SlotStudySettings study_settings(const Options& o);
+
+/// The preset's values where the options give none, then the ranges that depend on other options
+/// (slot_checks.hpp): throws ParameterError naming the option to change.
+inline void apply_preset(Options& o) {
   const bool thesis = o.preset == "thesis", tiny = o.preset == "tiny";
   if (!thesis && !tiny && o.preset != "quick")
     throw ParameterError("preset", "parameter 'preset' = '" + o.preset + "' is not known; allowed: quick, thesis, tiny");
@@ -82,29 +100,46 @@ void apply_preset(Options& o) {
     throw ParameterError("rolling-law", "parameter 'rolling-law' = '" + o.rolling_law + "' is not known; allowed: constant, epsd");
   // quick: half the slot's width and height, a quarter of the particles, the same physics;
   // tiny (CI, seconds): 300 spheres in a 0.75 m x 1.2 m slot, 0.6 s of settling, 0.5 s of discharge
-  if (o.particles == 0) o.particles = thesis ? 25000 : tiny ? 300 : 6000;
-  if (o.width <= 0) o.width = thesis ? 3.0 : tiny ? 0.75 : 1.5;
-  if (o.height <= 0) o.height = thesis ? 6.6 : tiny ? 1.2 : 3.3;
-  if (o.screw <= 0) o.screw = 0.3 * o.width;
-  if (o.opening <= 0) o.opening = 4 * o.diameter;
+  const Options::Given& g = o.given;
+  o.particles = g.particles.value_or(thesis ? 25000 : tiny ? 300 : 6000);
+  o.width = g.width.value_or(thesis ? 3.0 : tiny ? 0.75 : 1.5);
+  o.height = g.height.value_or(thesis ? 6.6 : tiny ? 1.2 : 3.3);
+  o.screw = g.screw.value_or(0.3 * o.width);
+  o.opening = g.opening.value_or(4 * o.diameter);
   // the thesis's 36.14 kg/s for the full slot; the quick slot is half as wide
-  if (o.rate < 0) o.rate = 36.14 * o.width / 3.0;
+  o.rate = g.rate.value_or(36.14 * o.width / 3.0);
   // the thesis shows its fields at 55 s and 368 s of discharge
-  if (o.settle_time < 0) o.settle_time = tiny ? 0.6 : 3.0;
-  if (o.discharge_time < 0) o.discharge_time = thesis ? 368.0 : tiny ? 0.5 : 8.0;
-  if (o.snapshot_every < 0) o.snapshot_every = thesis ? 23.0 : tiny ? 0.25 : 1.0;
-  if (o.average_window < 0) o.average_window = thesis ? 20.0 : tiny ? 0.25 : 2.0;
-  require("discharge-time", o.discharge_time, Range::positive(), "s");
-  require("average-window", o.average_window, Range::positive(), "s");
+  o.settle_time = g.settle_time.value_or(tiny ? 0.6 : 3.0);
+  o.discharge_time = g.discharge_time.value_or(thesis ? 368.0 : tiny ? 0.5 : 8.0);
+  o.snapshot_every = g.snapshot_every.value_or(thesis ? 23.0 : tiny ? 0.25 : 1.0);
+  o.average_window = g.average_window.value_or(thesis ? 20.0 : tiny ? 0.25 : 2.0);
   // times past the discharge are kept, not written: their windows fill up to the run's end, so a
   // restart with a longer --discharge-time writes them as a run that long from the start would
   if (o.snapshot_times.empty()) {
     if (thesis) o.snapshot_times = {55.0, 368.0};
     if (tiny) o.snapshot_times = {0.2, 0.5};  // CI: one window clipped at the discharge's start, one at its end
   }
-  for (double t : o.snapshot_times) require("snapshot-times", t, Range::positive(), "s of discharge");
   std::sort(o.snapshot_times.begin(), o.snapshot_times.end());
   o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
+
+  // the ranges that depend on other options (each option's own range CLI11 checked)
+  using ::examples::Setting;
+  const auto named = [&](const char* option) { return o.named.count(option) > 0; };
+  const std::string preset = "the " + o.preset + " preset's";
+  const Setting width{"--width", o.width, g.width.has_value(), preset}, height{"--height", o.height, g.height.has_value(), preset};
+  const Setting taper{"--taper", o.taper, named("--taper"), "the default"};
+  ::examples::check_slot(width, {"--screw-length", o.screw, g.screw.has_value(), "0.3 x width"},
+                         {"--opening", o.opening, g.opening.has_value(), "4 x the diameter"},
+                         {"--diameter", o.diameter, named("--diameter"), "the default"}, 0.3);
+  if (o.gas == "off") return ::examples::check_taper(taper, width, nullptr);
+  // the inlets are in the side walls only when the gas is on
+  const Setting inlet_height{"--inlet-height", o.inlet_height, named("--inlet-height"), "the default"};
+  const Setting inlet_width{"--inlet-width", o.inlet_width, named("--inlet-width"), "the default"};
+  ::examples::check_inlets(height, inlet_height, inlet_width);
+  const scenes::SlotStudySettings ss = study_settings(o);
+  const ::examples::InletMesh mesh{ss.geometry, ss.inlets, ss.mesh_cells_x, ss.mesh_cells_y};
+  ::examples::check_taper(taper, width, &mesh);
+  ::examples::check_inlet_cells(mesh, taper, inlet_height, inlet_width, height, width);
 }
 
 /// Calls run.template operator()<Model>() with the model the options ask for (--gas, --rolling-law):
@@ -410,6 +445,20 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   return ss;
 }
 
+/// study.pour(), the spheres named by --particles when they do not fit the slot's domain (found
+/// only as they are poured: the poured cloud's height is random).
+template <class Study>
+void pour(Study& study, const Options& o) {
+  try {
+    study.pour();
+  } catch (const ParameterError& e) {
+    if (e.parameter() != "particle count") throw;
+    throw ParameterError("particles", "--particles " + std::to_string(o.particles) + " of " +
+                                          ::examples::num(o.diameter) + " m are too many for this slot (the room "
+                                          "to pour them in above it is 1.1 x --height + 1 m): " + e.what());
+  }
+}
+
 /// The burden (Table 4.1, then the options) and the wall.
 inline MaterialTable materials(const Options& o) {
   MaterialTable mats;
@@ -429,53 +478,110 @@ inline MaterialTable materials(const Options& o) {
   return mats;
 }
 
-/// The scene's options on the command line (every physical parameter; `--help` lists them).
+/// The scene's options on the command line (every physical parameter; `--help` lists them, each
+/// number with its allowed range: option_checks.hpp).
 inline void add_options(CLI::App& app, Options& o) {
+  using ::examples::allowed, ::examples::positive, ::examples::non_negative, ::examples::at_least;
   app.add_option("--preset", o.preset,
                  "quick (default: a half-size slot, minutes), thesis (25,000 spheres, 368 s) or tiny (CI: 300 spheres, seconds)");
   app.add_option("--gas", o.gas, "on (Di Felice drag, the 0.15 m gas mesh) or off (solids only)")->capture_default_str();
-  app.add_option("--particles", o.particles, "number of spheres (default from the preset)");
-  app.add_option("--diameter", o.diameter, "sphere diameter, m")->capture_default_str();
-  app.add_option("--density", o.density, "particle density, kg/m^3")->capture_default_str();
-  app.add_option("--youngs-modulus", o.youngs, "Young's modulus, Pa")->capture_default_str();
-  app.add_option("--poisson", o.poisson, "Poisson ratio")->capture_default_str();
-  app.add_option("--friction", o.friction, "particle-particle sliding friction")->capture_default_str();
-  app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->capture_default_str();
-  app.add_option("--rolling-friction", o.rolling, "rolling friction mu_r, m (a lever arm; not in the thesis)")->capture_default_str();
+  app.add_option("--particles", o.given.particles, "number of spheres (default from the preset)")
+      ->check(at_least<std::size_t>(1));
+  app.add_option("--diameter", o.diameter, "sphere diameter, m (the slab's depth is 4 d; the openings' default 4 d)")
+      ->check(positive("m"))->capture_default_str();
+  app.add_option("--density", o.density, "particle density, kg/m^3")->check(positive("kg/m^3"))->capture_default_str();
+  app.add_option("--youngs-modulus", o.youngs, "Young's modulus, Pa")->check(positive("Pa"))->capture_default_str();
+  app.add_option("--poisson", o.poisson, "Poisson ratio")->check(allowed(Range::open(-1, 0.5)))->capture_default_str();
+  app.add_option("--friction", o.friction, "particle-particle sliding friction")->check(non_negative())->capture_default_str();
+  app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->check(non_negative())->capture_default_str();
+  app.add_option("--rolling-friction", o.rolling, "rolling friction mu_r, m (a lever arm; not in the thesis)")
+      ->check(non_negative("m"))->capture_default_str();
   app.add_option("--rolling-law", o.rolling_law,
                  "constant (the thesis's torque mu_r |f_n| against the relative spin: it brakes, and a sphere under a "
                  "steady load below it creeps at w = T dt / I) or epsd (a rolling spring with that limit and a dashpot, "
                  "Ai et al. 2011: a heap holds at rest)")->capture_default_str();
-  app.add_option("--restitution", o.restitution, "coefficient of restitution")->capture_default_str();
-  app.add_option("--dt", o.dt, "time step, s")->capture_default_str();
-  app.add_option("--width", o.width, "slot width, m (default from the preset)");
-  app.add_option("--height", o.height, "slot height, m (default from the preset)");
-  app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m")->capture_default_str();
-  app.add_option("--screw-length", o.screw, "how far each screw reaches in from its wall, m (default 0.3 x width)");
-  app.add_option("--opening", o.opening, "width of the opening at each screw tip, m (default 4 d)");
-  app.add_option("--rate", o.rate, "discharge mass rate of both screws together, kg/s (default 36.14 x width / 3 m)");
+  app.add_option("--restitution", o.restitution, "coefficient of restitution")
+      ->check(allowed(Range::left_open(0, 1)))->capture_default_str();
+  app.add_option("--dt", o.dt, "time step, s (its stability is checked as the spheres are poured)")
+      ->check(positive("s"))->capture_default_str();
+  app.add_option("--width", o.given.width,
+                 "slot width, m (default from the preset; with the screws 0.3 x width, at least 2.5 openings wide)")
+      ->check(positive("m"));
+  app.add_option("--height", o.given.height, "slot height, m (default from the preset; with the gas on, up to the inlets' tops at least)")
+      ->check(positive("m"));
+  app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m, at most 0.45 x width")
+      ->check(non_negative("m"))->capture_default_str();
+  app.add_option("--screw-length", o.given.screw,
+                 "how far each screw reaches in from its wall, m (default 0.3 x width): between half an opening and "
+                 "half the width less half an opening")
+      ->check(positive("m"));
+  app.add_option("--opening", o.given.opening,
+                 "width of the opening at each screw tip, m (default 4 d): less than twice the screw length and than "
+                 "the width less two screw lengths")
+      ->check(positive("m"));
+  app.add_option("--rate", o.given.rate, "discharge mass rate of both screws together, kg/s (default 36.14 x width / 3 m)")
+      ->check(positive("kg/s"));
   app.add_option("--along-screw", o.along_screw, "share of the discharge rate taken from the spheres resting on the floor over each screw (between its wall and its opening, at random), the rest through the opening at its tip: the removal profile along the screw (0: all at the tips, as the thesis describes)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  app.add_option("--inlet-velocity", o.inlet_velocity, "gas inlet superficial velocity, m/s (thesis: 2, 4, 6)")->capture_default_str();
-  app.add_option("--inlet-height", o.inlet_height, "centre of each side-wall inlet above the floor, m")->capture_default_str();
-  app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->capture_default_str();
-  app.add_option("--gas-density", o.gas_density, "gas density, kg/m^3 (constant)")->capture_default_str();
-  app.add_option("--gas-viscosity", o.gas_viscosity, "gas viscosity, Pa s")->capture_default_str();
-  app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")->capture_default_str();
-  app.add_option("--settle-time", o.settle_time, "longest settling time before discharge, s (default 3; tiny 0.6)");
-  app.add_option("--discharge-time", o.discharge_time, "simulated discharge time, s (default from the preset)");
-  app.add_option("--snapshot-every", o.snapshot_every, "simulated seconds between snapshots (default from the preset)");
-  app.add_option("--average-window", o.average_window, "simulated seconds per averaged solid field (default from the preset)");
+      ->check(allowed(Range::closed(0, 1)))->capture_default_str();
+  app.add_option("--inlet-velocity", o.inlet_velocity, "gas inlet superficial velocity, m/s (thesis: 2, 4, 6)")
+      ->check(non_negative("m/s"))->capture_default_str();
+  app.add_option("--inlet-height", o.inlet_height,
+                 "centre of each side-wall inlet above the floor, m (the inlet within the wall: from half the inlet "
+                 "width to the height less that)")->check(positive("m"))->capture_default_str();
+  app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->check(positive("m"))->capture_default_str();
+  app.add_option("--gas-density", o.gas_density, "gas density, kg/m^3 (constant)")->check(positive("kg/m^3"))->capture_default_str();
+  app.add_option("--gas-viscosity", o.gas_viscosity, "gas viscosity, Pa s")->check(positive("Pa s"))->capture_default_str();
+  app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")
+      ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
+  app.add_option("--settle-time", o.given.settle_time, "longest settling time before discharge, s (default 3; tiny 0.6)")
+      ->check(non_negative("s"));
+  app.add_option("--discharge-time", o.given.discharge_time, "simulated discharge time, s (default from the preset)")
+      ->check(positive("s"));
+  app.add_option("--snapshot-every", o.given.snapshot_every, "simulated seconds between snapshots (default from the preset)")
+      ->check(positive("s"));
+  app.add_option("--average-window", o.given.average_window, "simulated seconds per averaged solid field (default from the preset)")
+      ->check(positive("s"));
   app.add_option("--snapshot-times", o.snapshot_times,
                  "seconds of discharge at which to write a snapshot and the fields averaged over the --average-window "
                  "before it, as *_at_<T>s files, comma-separated (default: thesis 55,368; quick none); a time past the "
                  "--discharge-time is not written unless a restart extends the run to it")
-      ->delimiter(',');
-  app.add_option("--bands", o.bands, "colour bands by initial height")->capture_default_str();
-  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->capture_default_str();
-  app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
+      ->delimiter(',')->check(positive("s"));
+  app.add_option("--bands", o.bands, "colour bands by initial height")->check(at_least<int>(1))->capture_default_str();
+  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->check(allowed<int>(Range::closed(0, 4096)))->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed of the pour and the charging")
+      ->check(at_least<std::uint64_t>(0))->capture_default_str();
   app.add_option("--out", o.out, "output folder")->capture_default_str();
-  app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
+  app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines (0: none)")
+      ->check(non_negative("s"))->capture_default_str();
+  app.add_flag("--check-options", o.check_options,
+               "check the options (each its own range, then those that depend on others), print the settings a run "
+               "would use, and exit without running: 0 if they are fine");
+}
+
+/// --check-options: the resolved settings, each by its option (examples::print_settings).
+/// `extra`: a driver's own options (rs_slot_ranks: --balance-every).
+inline void print_settings(std::ostream& out, const CLI::App& app, const Options& o, const std::string& program,
+                           const std::vector<std::pair<std::string, std::string>>& extra = {}) {
+  using ::examples::num;
+  std::vector<std::pair<std::string, std::string>> values = {{"--preset", o.preset}, {"--gas", o.gas}, {"--rolling-law", o.rolling_law},
+       {"--particles", std::to_string(o.particles)}, {"--diameter", num(o.diameter)}, {"--density", num(o.density)},
+       {"--youngs-modulus", num(o.youngs)}, {"--poisson", num(o.poisson)}, {"--friction", num(o.friction)},
+       {"--wall-friction", num(o.wall_friction)}, {"--rolling-friction", num(o.rolling)},
+       {"--restitution", num(o.restitution)}, {"--dt", num(o.dt)}, {"--width", num(o.width)},
+       {"--height", num(o.height)}, {"--taper", num(o.taper)}, {"--screw-length", num(o.screw)},
+       {"--opening", num(o.opening)}, {"--rate", num(o.rate)}, {"--along-screw", num(o.along_screw)},
+       {"--inlet-velocity", num(o.inlet_velocity)}, {"--inlet-height", num(o.inlet_height)},
+       {"--inlet-width", num(o.inlet_width)}, {"--gas-density", num(o.gas_density)},
+       {"--gas-viscosity", num(o.gas_viscosity)}, {"--coupling-interval", std::to_string(o.coupling_interval)},
+       {"--settle-time", num(o.settle_time)}, {"--discharge-time", num(o.discharge_time)},
+       {"--snapshot-every", num(o.snapshot_every)}, {"--average-window", num(o.average_window)},
+       {"--snapshot-times", ::examples::nums(o.snapshot_times)}, {"--bands", std::to_string(o.bands)},
+       {"--threads", std::to_string(o.threads)}, {"--seed", std::to_string(o.seed)}, {"--out", o.out},
+       {"--progress-seconds", num(o.progress_seconds)}, {"--checkpoint-wall", num(o.checkpoints.wall)},
+       {"--checkpoint", o.checkpoints.file(o.out)}};
+  values.insert(values.end(), extra.begin(), extra.end());
+  ::examples::add_checkpoint_settings(values, o.checkpoints);
+  ::examples::print_settings(out, app, ::examples::checked_before_pour(program), values);
 }
 
 }  // namespace rs_slot_setup
