@@ -34,23 +34,30 @@ int main(int argc, char** argv) {
   add_options(app, o);
   app.add_option("--burden", burden, "central (coal in a central band, ore around it), uniform, or both")
       ->capture_default_str();
-  app.add_option("--band-width", o.band_width,
+  app.add_option("--band-width", o.given.band_width,
                  "width of the central coal band, m (default: the coal's share of the burden volume x width, so the "
-                 "coal and ore columns rise together)");
+                 "coal and ore columns rise together), less than the width")
+      ->check(examples::positive("m"));
   app.add_option("--rates", o.rates,
                  "discharge rates of both screws together, kg/s, comma-separated (default: the thesis's "
                  "72.3,24.1,20.66 x width / 3 m)")
-      ->delimiter(',');
+      ->delimiter(',')->check(examples::positive("kg/s"));
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
+  o.named = examples::named_options(app);
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
     apply_preset(o, {72.3, 24.1, 20.66}, 650.0, 5.0);
-    if (o.band_width <= 0) o.band_width = coal_volume_share(o) * o.width;
     const scenes::CentralBand band{1, o.band_width, -1};
     band.validate(o.width);
+    if (o.check_options) {  // the scenes built as the run builds them (the library's checks too), not poured
+      if (burden != "uniform") CentralStudy check(study_settings(o), materials(o), band);
+      if (burden != "central") Study check(study_settings(o), materials(o));
+      print_settings(std::cout, app, o, "burden_distribution", {{"--burden", burden}});
+      return 0;
+    }
     std::filesystem::create_directories(o.out);
     std::ostringstream head;
     head << settings_summary(o, "burden_distribution") << "  burden " << burden << "; central coal band "

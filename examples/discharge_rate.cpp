@@ -21,15 +21,22 @@ int main(int argc, char** argv) {
   app.add_option("--rates", o.rates,
                  "discharge rates of both screws together, kg/s, comma-separated (default: the thesis's "
                  "18.07,16.07,15.22,13.77 x width / 3 m)")
-      ->delimiter(',');
-  app.add_option("--band-width", o.band_width,
-                 "central region of the centre/outer curves, m (default: the coal's share of the burden volume x width)");
+      ->delimiter(',')->check(examples::positive("kg/s"));
+  app.add_option("--band-width", o.given.band_width,
+                 "central region of the centre/outer curves, m (default: the coal's share of the burden volume x "
+                 "width), less than the width")
+      ->check(examples::positive("m"));
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
+  o.named = examples::named_options(app);
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
-    if (o.band_width <= 0) o.band_width = coal_volume_share(o) * o.width;
+    if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured
+      Study check(study_settings(o), materials(o));
+      print_settings(std::cout, app, o, "discharge_rate");
+      return 0;
+    }
     std::filesystem::create_directories(o.out);
     const std::string header = settings_summary(o, "discharge_rate");
     std::cout << header;

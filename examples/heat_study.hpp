@@ -26,6 +26,7 @@
 #include <burden/scenes/slot_study.hpp>
 
 #include "checkpoint_options.hpp"
+#include "slot_checks.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -38,6 +39,7 @@
 #include <map>
 #include <optional>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -61,45 +63,65 @@ using CentralStudy = scenes::SlotStudy<HotSlot, scenes::CentralBand>;
 
 inline constexpr double kelvin = 273.15;
 
-/// Every parameter of a run; negative (or 0, or empty) means "from the preset".
+/// Every parameter of a run. Those that default from the preset (or from other options) are in
+/// `given` as the user gave them, and resolved by apply_preset into the fields below it.
 struct Options {
   std::string preset = "quick";  ///< quick | thesis | tiny
   std::string thermal = "thesis";///< thesis (Table 5.1's c_p) | realistic
   std::string gas_law = "constant";  ///< constant (Table 5.1's 1.2 kg/m^3) | ideal (1.2 at the start temperature)
   // burden: ore and coal (Table 5.1 / 6.1), mechanics as chapter 4 (Table 4.1)
-  std::size_t ore = 0, coal = 0;
-  double ore_diameter = 0.06, ore_density = 4300, ore_conductivity = -1, ore_heat_capacity = -1;
-  double coal_diameter = 0.04, coal_density = 2500, coal_conductivity = -1, coal_heat_capacity = -1;
+  double ore_diameter = 0.06, ore_density = 4300;
+  double coal_diameter = 0.04, coal_density = 2500;
   double emissivity = 0.8;
   double youngs = 1e7, poisson = 0.3, friction = 0.3, restitution = 0.8, rolling = 1e-3, wall_friction = 0.3;
   double dt = 7.5e-5;
   // the slot
-  double width = 0, height = 0, taper = 0, screw = 0, opening = 0, headroom = -1, trough = -1;
+  double taper = 0;
   double along_screw = 0;  ///< share of the rate taken along the screws
-  double band_width = -1;  ///< m, the central band (coal in chapter 6; the "centre" region of the curves)
-  std::vector<double> rates;  ///< kg/s, both screws together
+  std::vector<double> rates;  ///< kg/s, both screws together; empty: from the preset (CLI11 takes no empty list)
   std::vector<double> thesis_rates;  ///< the thesis's rates the preset scaled (empty for --rates)
   // heat and gas (Table 5.1)
   double start_temperature = 298.15, inlet_temperature = 1273.15;
-  double inlet_velocity = 10.2, inlet_height = -1, inlet_width = 0.3;
+  double inlet_velocity = 10.2, inlet_width = 0.3;
   double gas_density = 1.2, gas_viscosity = 1.8e-5, gas_conductivity = 0.0262, gas_heat_capacity = 1000;
   double gas_prandtl = 0.712;
-  // time line: the thesis's clock, 0 at the pour
-  double settle_time = -1, gas_start = -1, end_time = -1;
-  double sample_every = -1, snapshot_every = -1, average_window = -1;
   int coupling_interval = 50, heat_interval = 50;
-  double gas_tolerance = -1;  ///< the gas solve's mass residual (fluid::GasSolverSettings); < 0: 1e-9, ideal gas 1e-7
   int gas_iterations = 300;
   int threads = 0;
   std::uint64_t seed = 1;
   std::string out;
   double progress_seconds = 5;
+  bool check_options = false;   ///< --check-options: check and print the settings, do not run
+  std::set<std::string> named;  ///< the options on the command line: a refusal names one of them
   examples::CheckpointOptions checkpoints;
   examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
+
+  /// The options that default from the preset (or from other options), as the user gave them:
+  /// empty unless given, so that no value of theirs reads as "from the preset".
+  struct Given {
+    std::optional<std::size_t> ore, coal;
+    std::optional<double> ore_conductivity, ore_heat_capacity, coal_conductivity, coal_heat_capacity;
+    std::optional<double> width, height, screw, opening, headroom, trough, band_width;
+    std::optional<double> inlet_height;
+    std::optional<double> settle_time, gas_start, end_time, sample_every, snapshot_every, average_window;
+    std::optional<double> gas_tolerance;
+  } given;
+  // what apply_preset resolves them to
+  std::size_t ore = 0, coal = 0;
+  double ore_conductivity = 0, ore_heat_capacity = 0, coal_conductivity = 0, coal_heat_capacity = 0;
+  double width = 0, height = 0, screw = 0, opening = 0, headroom = 0, trough = 0;
+  double band_width = 0;  ///< m, the central band (coal in chapter 6; the "centre" region of the curves)
+  double inlet_height = 0;
+  // time line: the thesis's clock, 0 at the pour
+  double settle_time = 0, gas_start = 0, end_time = 0;
+  double sample_every = 0, snapshot_every = 0, average_window = 0;
+  double gas_tolerance = 0;  ///< the gas solve's mass residual (fluid::GasSolverSettings)
 };
 
-/// The options every heat example shares; the caller adds its own and the rates' help.
+/// The options every heat example shares, each number with its allowed range (option_checks.hpp);
+/// the caller adds its own (--rates, --band-width) and the rates' help.
 inline void add_options(CLI::App& app, Options& o) {
+  using examples::allowed, examples::positive, examples::non_negative, examples::at_least;
   app.add_option("--preset", o.preset, "quick (default: a reduced slot, minutes), thesis (the full study), tiny (CI: seconds)")
       ->capture_default_str();
   app.add_option("--thermal", o.thermal,
@@ -110,66 +132,107 @@ inline void add_options(CLI::App& app, Options& o) {
                  "constant (Table 5.1's density) or ideal (density from pressure and temperature, --gas-density at the "
                  "start temperature)")
       ->capture_default_str();
-  app.add_option("--ore", o.ore, "number of ore spheres (default from the preset)");
-  app.add_option("--coal", o.coal, "number of coal spheres (default from the preset)");
-  app.add_option("--ore-diameter", o.ore_diameter, "m")->capture_default_str();
-  app.add_option("--ore-density", o.ore_density, "kg/m^3")->capture_default_str();
-  app.add_option("--ore-conductivity", o.ore_conductivity, "W/(m K) (default from --thermal)");
-  app.add_option("--ore-heat-capacity", o.ore_heat_capacity, "J/(kg K) (default from --thermal)");
-  app.add_option("--coal-diameter", o.coal_diameter, "m")->capture_default_str();
-  app.add_option("--coal-density", o.coal_density, "kg/m^3")->capture_default_str();
-  app.add_option("--coal-conductivity", o.coal_conductivity, "W/(m K) (default from --thermal)");
-  app.add_option("--coal-heat-capacity", o.coal_heat_capacity, "J/(kg K) (default from --thermal)");
-  app.add_option("--emissivity", o.emissivity, "particle emissivity (both kinds)")->capture_default_str();
-  app.add_option("--youngs-modulus", o.youngs, "Pa (both kinds and the walls)")->capture_default_str();
-  app.add_option("--poisson", o.poisson, "Poisson ratio")->capture_default_str();
-  app.add_option("--friction", o.friction, "particle-particle sliding friction")->capture_default_str();
-  app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->capture_default_str();
+  app.add_option("--ore", o.given.ore, "number of ore spheres (default from the preset; 0 with some coal)")
+      ->check(at_least<std::size_t>(0));
+  app.add_option("--coal", o.given.coal, "number of coal spheres (default from the preset; 0 with some ore and a --band-width)")
+      ->check(at_least<std::size_t>(0));
+  app.add_option("--ore-diameter", o.ore_diameter, "m (the slab's depth is 4 of them; the openings' default 4 too)")
+      ->check(positive("m"))->capture_default_str();
+  app.add_option("--ore-density", o.ore_density, "kg/m^3")->check(positive("kg/m^3"))->capture_default_str();
+  app.add_option("--ore-conductivity", o.given.ore_conductivity, "W/(m K) (default from --thermal)")
+      ->check(positive("W/(m K)"));
+  app.add_option("--ore-heat-capacity", o.given.ore_heat_capacity, "J/(kg K) (default from --thermal)")
+      ->check(positive("J/(kg K)"));
+  app.add_option("--coal-diameter", o.coal_diameter, "m")->check(positive("m"))->capture_default_str();
+  app.add_option("--coal-density", o.coal_density, "kg/m^3")->check(positive("kg/m^3"))->capture_default_str();
+  app.add_option("--coal-conductivity", o.given.coal_conductivity, "W/(m K) (default from --thermal)")
+      ->check(positive("W/(m K)"));
+  app.add_option("--coal-heat-capacity", o.given.coal_heat_capacity, "J/(kg K) (default from --thermal)")
+      ->check(positive("J/(kg K)"));
+  app.add_option("--emissivity", o.emissivity, "particle emissivity (both kinds)")
+      ->check(allowed(Range::closed(0, 1)))->capture_default_str();
+  app.add_option("--youngs-modulus", o.youngs, "Pa (both kinds and the walls)")->check(positive("Pa"))->capture_default_str();
+  app.add_option("--poisson", o.poisson, "Poisson ratio")->check(allowed(Range::open(-1, 0.5)))->capture_default_str();
+  app.add_option("--friction", o.friction, "particle-particle sliding friction")->check(non_negative())->capture_default_str();
+  app.add_option("--wall-friction", o.wall_friction, "particle-wall sliding friction")->check(non_negative())->capture_default_str();
   app.add_option("--rolling-friction", o.rolling, "rolling friction mu_r, m (a lever arm; not in the thesis)")
-      ->capture_default_str();
-  app.add_option("--restitution", o.restitution, "coefficient of restitution")->capture_default_str();
-  app.add_option("--dt", o.dt, "time step, s")->capture_default_str();
-  app.add_option("--width", o.width, "slot width, m (default from the preset)");
-  app.add_option("--height", o.height, "slot height (top of the gas mesh), m (default from the preset)");
-  app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m")->capture_default_str();
-  app.add_option("--screw-length", o.screw, "how far each screw reaches in from its wall, m (default 0.3 x width)");
-  app.add_option("--opening", o.opening, "width of the opening at each screw tip, m (default 4 ore diameters)");
+      ->check(non_negative("m"))->capture_default_str();
+  app.add_option("--restitution", o.restitution, "coefficient of restitution")
+      ->check(allowed(Range::left_open(0, 1)))->capture_default_str();
+  app.add_option("--dt", o.dt, "time step, s (its stability is checked as the spheres are poured)")
+      ->check(positive("s"))->capture_default_str();
+  app.add_option("--width", o.given.width,
+                 "slot width, m (default from the preset; with the screws 0.3 x width, at least 2.5 openings wide)")
+      ->check(positive("m"));
+  app.add_option("--height", o.given.height,
+                 "slot height (top of the gas mesh), m (default from the preset; up to the inlets' tops at least)")
+      ->check(positive("m"));
+  app.add_option("--taper", o.taper, "inward lean of each side wall at the top, m, at most 0.45 x width")
+      ->check(non_negative("m"))->capture_default_str();
+  app.add_option("--screw-length", o.given.screw,
+                 "how far each screw reaches in from its wall, m (default 0.3 x width): between half an opening and "
+                 "half the width less half an opening")
+      ->check(positive("m"));
+  app.add_option("--opening", o.given.opening,
+                 "width of the opening at each screw tip, m (default 4 ore diameters): less than twice the screw "
+                 "length and than the width less two screw lengths")
+      ->check(positive("m"));
   app.add_option("--along-screw", o.along_screw, "share of the discharge rate taken from the spheres resting on the floor over each screw (between its wall and its opening, at random), the rest through the opening at its tip: the removal profile along the screw (0: all at the tips, as the thesis describes)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  app.add_option("--trough-depth", o.trough, "depth of the screw troughs below the floor, m (default 0.4; tiny 0.12)");
-  app.add_option("--headroom", o.headroom, "domain above the slot for the pour and the charging, m (default: from the bed)");
+      ->check(allowed(Range::closed(0, 1)))->capture_default_str();
+  app.add_option("--trough-depth", o.given.trough, "depth of the screw troughs below the floor, m (default 0.4; tiny 0.12)")
+      ->check(positive("m"));
+  app.add_option("--headroom", o.given.headroom, "domain above the slot for the pour and the charging, m (default: from the bed)")
+      ->check(non_negative("m"));
   app.add_option("--start-temperature", o.start_temperature, "burden and gas at the start, and charged burden, K")
-      ->capture_default_str();
-  app.add_option("--inlet-temperature", o.inlet_temperature, "hot gas at the two side-wall inlets, K")->capture_default_str();
-  app.add_option("--inlet-velocity", o.inlet_velocity, "superficial gas velocity into the slot, m/s")->capture_default_str();
-  app.add_option("--inlet-height", o.inlet_height,
-                 "centre of each side-wall inlet above the floor, m (default 0.6; tiny 0.15)");
-  app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->capture_default_str();
+      ->check(allowed(Range::temperature(), "K"))->capture_default_str();
+  app.add_option("--inlet-temperature", o.inlet_temperature, "hot gas at the two side-wall inlets, K")
+      ->check(allowed(Range::temperature(), "K"))->capture_default_str();
+  app.add_option("--inlet-velocity", o.inlet_velocity, "superficial gas velocity into the slot, m/s")
+      ->check(non_negative("m/s"))->capture_default_str();
+  app.add_option("--inlet-height", o.given.inlet_height,
+                 "centre of each side-wall inlet above the floor, m (default 0.6; tiny 0.15): the inlet within the "
+                 "wall, from half the inlet width to the height less that")
+      ->check(positive("m"));
+  app.add_option("--inlet-width", o.inlet_width, "vertical extent of each inlet, m")->check(positive("m"))->capture_default_str();
   app.add_option("--gas-density", o.gas_density, "kg/m^3 (constant, or the ideal gas's at the start temperature)")
-      ->capture_default_str();
-  app.add_option("--gas-viscosity", o.gas_viscosity, "Pa s")->capture_default_str();
-  app.add_option("--gas-conductivity", o.gas_conductivity, "W/(m K)")->capture_default_str();
-  app.add_option("--gas-heat-capacity", o.gas_heat_capacity, "J/(kg K)")->capture_default_str();
+      ->check(positive("kg/m^3"))->capture_default_str();
+  app.add_option("--gas-viscosity", o.gas_viscosity, "Pa s")->check(positive("Pa s"))->capture_default_str();
+  app.add_option("--gas-conductivity", o.gas_conductivity, "W/(m K)")->check(positive("W/(m K)"))->capture_default_str();
+  app.add_option("--gas-heat-capacity", o.gas_heat_capacity, "J/(kg K)")->check(positive("J/(kg K)"))->capture_default_str();
   app.add_option("--gas-prandtl", o.gas_prandtl, "Prandtl number of the Nusselt law (the thesis fixes 0.712)")
-      ->capture_default_str();
-  app.add_option("--settle-time", o.settle_time, "longest settling after the pour, s (default from the preset)");
-  app.add_option("--gas-start", o.gas_start,
-                 "simulated time the hot gas is switched on, s (thesis 120; before the bed settled: right after)");
-  app.add_option("--end-time", o.end_time, "simulated time each case ends, s (0 at the pour; default from the preset)");
-  app.add_option("--sample-every", o.sample_every, "simulated seconds between samples of the curves");
-  app.add_option("--snapshot-every", o.snapshot_every, "simulated seconds between snapshots (PNG, VTK)");
-  app.add_option("--average-window", o.average_window, "simulated seconds at the end over which the porosity is averaged");
-  app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")->capture_default_str();
+      ->check(positive())->capture_default_str();
+  app.add_option("--settle-time", o.given.settle_time, "longest settling after the pour, s (default from the preset)")
+      ->check(non_negative("s"));
+  app.add_option("--gas-start", o.given.gas_start,
+                 "simulated time the hot gas is switched on, s (thesis 120; before the bed settled: right after)")
+      ->check(non_negative("s"));
+  app.add_option("--end-time", o.given.end_time, "simulated time each case ends, s (0 at the pour; default from the preset)")
+      ->check(positive("s"));
+  app.add_option("--sample-every", o.given.sample_every, "simulated seconds between samples of the curves")
+      ->check(positive("s"));
+  app.add_option("--snapshot-every", o.given.snapshot_every, "simulated seconds between snapshots (PNG, VTK)")
+      ->check(positive("s"));
+  app.add_option("--average-window", o.given.average_window, "simulated seconds at the end over which the porosity is averaged")
+      ->check(positive("s"));
+  app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")
+      ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
   app.add_option("--heat-interval", o.heat_interval, "DEM steps per thermal update (must divide the coupling interval)")
-      ->capture_default_str();
-  app.add_option("--gas-tolerance", o.gas_tolerance,
+      ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
+  app.add_option("--gas-tolerance", o.given.gas_tolerance,
                  "mass residual at which a gas solve has converged (default 1e-9; the ideal gas 1e-7: at rest its "
-                 "solve stalls near 1.5e-8)");
-  app.add_option("--gas-iterations", o.gas_iterations, "most SIMPLEC iterations per gas step")->capture_default_str();
-  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->capture_default_str();
-  app.add_option("--seed", o.seed, "random seed of the pour and the charging")->capture_default_str();
+                 "solve stalls near 1.5e-8)")
+      ->check(positive());
+  app.add_option("--gas-iterations", o.gas_iterations, "most SIMPLEC iterations per gas step")
+      ->check(allowed<int>(Range::closed(1, 1e6)))->capture_default_str();
+  app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->check(allowed<int>(Range::closed(0, 4096)))->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed of the pour and the charging")
+      ->check(at_least<std::uint64_t>(0))->capture_default_str();
   app.add_option("--out", o.out, "output folder (one per run)")->capture_default_str();
-  app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines")->capture_default_str();
+  app.add_option("--progress-seconds", o.progress_seconds, "wall seconds between progress lines (0: none)")
+      ->check(non_negative("s"))->capture_default_str();
+  app.add_flag("--check-options", o.check_options,
+               "check the options (each its own range, then those that depend on others), print the settings a run "
+               "would use, and exit without running: 0 if they are fine");
   examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with). It "
                  "holds the settled bed(s), the finished cases' results and the running case (study, curves, energy "
@@ -179,6 +242,9 @@ inline void add_options(CLI::App& app, Options& o) {
 }
 
 inline MaterialTable materials(const Options& o);
+inline scenes::SlotStudySettings study_settings(const Options& o);
+inline double bed_height(const Options& o);
+inline double coal_volume_share(const Options& o);
 
 /// Presets. thesis: Table 6.1's 10,000 ore + 8,500 coal (chapter 5 gives no counts; its
 /// geometry and burden are chapter 6's) in the 3.0 m x 6.6 m slot (a bed about 3.3 m high), gas
@@ -199,39 +265,93 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
     throw ParameterError("thermal", "parameter 'thermal' = '" + o.thermal + "' is not known; allowed: thesis, realistic");
   if (o.gas_law != "ideal" && o.gas_law != "constant")
     throw ParameterError("gas-law", "parameter 'gas-law' = '" + o.gas_law + "' is not known; allowed: ideal, constant");
+  const Options::Given& g = o.given;
   const double share = tiny ? 300.0 / 18500.0 : thesis ? 1.0 : 2960.0 / 18500.0;
-  if (o.ore == 0 && o.coal == 0) {
-    o.ore = static_cast<std::size_t>(std::lround(10000 * share));
-    o.coal = static_cast<std::size_t>(std::lround(8500 * share));
-  }
-  if (o.width <= 0) o.width = thesis ? 3.0 : tiny ? 0.75 : 1.2;
-  if (o.height <= 0) o.height = thesis ? 6.6 : tiny ? 1.2 : 2.4;
-  if (o.screw <= 0) o.screw = 0.3 * o.width;
-  if (o.opening <= 0) o.opening = 4 * o.ore_diameter;
-  if (o.inlet_height < 0) o.inlet_height = tiny ? 0.15 : 0.6;  // the tiny bed is 0.25 m high
-  if (o.trough < 0) o.trough = tiny ? 0.12 : 0.4;            // ... and 0.4 m troughs would swallow it
+  o.ore = g.ore.value_or(static_cast<std::size_t>(std::lround(10000 * share)));
+  o.coal = g.coal.value_or(static_cast<std::size_t>(std::lround(8500 * share)));
+  o.width = g.width.value_or(thesis ? 3.0 : tiny ? 0.75 : 1.2);
+  o.height = g.height.value_or(thesis ? 6.6 : tiny ? 1.2 : 2.4);
+  o.screw = g.screw.value_or(0.3 * o.width);
+  o.opening = g.opening.value_or(4 * o.ore_diameter);
+  o.inlet_height = g.inlet_height.value_or(tiny ? 0.15 : 0.6);  // the tiny bed is 0.25 m high
+  o.trough = g.trough.value_or(tiny ? 0.12 : 0.4);               // ... and 0.4 m troughs would swallow it
+  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height, and the
+  // central-coal pour's stands 22 % higher (thesis preset: 8.49 m against 6.94 m, 2.6 bed heights):
+  // room for 2.8 bed heights (2.4 held 18,026 of the thesis's 18,500 spheres in a central band)
+  o.headroom = g.headroom.value_or(std::max(1.0, 2.8 * bed_height(o) + 0.5 - o.height));
   if (o.rates.empty()) {
     o.thesis_rates = thesis_rates;
     for (double r : thesis_rates) o.rates.push_back(r * o.width / 3.0);
   }
   // the thermal data: the library's presets (scenes/presets.hpp), unless given
-  const MaterialTable m = materials(o);
-  if (o.ore_heat_capacity <= 0) o.ore_heat_capacity = m[0].heat_capacity;
-  if (o.coal_heat_capacity <= 0) o.coal_heat_capacity = m[1].heat_capacity;
-  if (o.ore_conductivity <= 0) o.ore_conductivity = m[0].conductivity;
-  if (o.coal_conductivity <= 0) o.coal_conductivity = m[1].conductivity;
-  if (o.settle_time < 0) o.settle_time = thesis ? 20.0 : tiny ? 0.6 : 2.0;
-  if (o.gas_start < 0) o.gas_start = thesis ? 120.0 : 0.0;
-  if (o.end_time < 0) o.end_time = thesis ? thesis_end_time : tiny ? 1.1 : quick_end_time;
-  if (o.sample_every < 0) o.sample_every = thesis ? 5.0 : tiny ? 0.05 : 0.1;
-  if (o.snapshot_every < 0) o.snapshot_every = thesis ? 100.0 : tiny ? 0.25 : 2.0;
-  if (o.average_window < 0) o.average_window = thesis ? 20.0 : tiny ? 0.2 : 1.0;
-  if (o.coupling_interval < 1 || o.heat_interval < 1 || o.coupling_interval % o.heat_interval != 0)
-    throw ParameterError("heat-interval", "parameter 'heat-interval' = " + std::to_string(o.heat_interval) +
-                                              " does not divide the coupling interval " +
-                                              std::to_string(o.coupling_interval) + "; allowed: a divisor of it");
-  if (o.gas_tolerance <= 0) o.gas_tolerance = o.gas_law == "ideal" ? 1e-7 : 1e-9;
-  for (double r : o.rates) require("rates", r, Range::positive(), "kg/s");
+  const bool real = o.thermal == "realistic";
+  const Material ore = real ? scenes::realistic_ore() : scenes::thesis_ore();
+  const Material coal = real ? scenes::realistic_coal() : scenes::thesis_coal();
+  o.ore_heat_capacity = g.ore_heat_capacity.value_or(ore.heat_capacity);
+  o.coal_heat_capacity = g.coal_heat_capacity.value_or(coal.heat_capacity);
+  o.ore_conductivity = g.ore_conductivity.value_or(ore.conductivity);
+  o.coal_conductivity = g.coal_conductivity.value_or(coal.conductivity);
+  o.settle_time = g.settle_time.value_or(thesis ? 20.0 : tiny ? 0.6 : 2.0);
+  o.gas_start = g.gas_start.value_or(thesis ? 120.0 : 0.0);
+  o.end_time = g.end_time.value_or(thesis ? thesis_end_time : tiny ? 1.1 : quick_end_time);
+  o.sample_every = g.sample_every.value_or(thesis ? 5.0 : tiny ? 0.05 : 0.1);
+  o.snapshot_every = g.snapshot_every.value_or(thesis ? 100.0 : tiny ? 0.25 : 2.0);
+  o.average_window = g.average_window.value_or(thesis ? 20.0 : tiny ? 0.2 : 1.0);
+  o.gas_tolerance = g.gas_tolerance.value_or(o.gas_law == "ideal" ? 1e-7 : 1e-9);
+
+  // the ranges that depend on other options (each option's own range CLI11 checked)
+  using examples::Setting;
+  const auto named = [&](const char* option) { return o.named.count(option) > 0; };
+  if (o.ore + o.coal == 0)
+    throw ParameterError("ore", "--ore 0 and --coal 0 leave nothing to pour; allowed: at least one sphere of either");
+  const std::string preset = "the " + o.preset + " preset's";
+  const Setting width{"--width", o.width, g.width.has_value(), preset}, height{"--height", o.height, g.height.has_value(), preset};
+  const Setting taper{"--taper", o.taper, named("--taper"), "the default"};
+  examples::check_slot(width, {"--screw-length", o.screw, g.screw.has_value(), "0.3 x width"},
+                       {"--opening", o.opening, g.opening.has_value(), "4 x the ore diameter"},
+                       {"--ore-diameter", o.ore_diameter, named("--ore-diameter"), "the default"}, 0.3);
+  const Setting inlet_height{"--inlet-height", o.inlet_height, g.inlet_height.has_value(), preset};
+  const Setting inlet_width{"--inlet-width", o.inlet_width, named("--inlet-width"), "the default"};
+  examples::check_inlets(height, inlet_height, inlet_width);
+  {
+    const scenes::SlotStudySettings ss = study_settings(o);
+    const examples::InletMesh mesh{ss.geometry, ss.inlets, ss.mesh_cells_x, ss.mesh_cells_y};
+    examples::check_taper(taper, width, &mesh);
+    examples::check_inlet_cells(mesh, taper, inlet_height, inlet_width, height, width);
+  }
+  if (o.coupling_interval % o.heat_interval != 0) {
+    std::vector<int> d;  // the coupling interval's divisors, in pairs up to its square root
+    for (int k = 1; k <= o.coupling_interval / k; ++k)
+      if (o.coupling_interval % k == 0) d.insert(d.end(), {k, o.coupling_interval / k});
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    std::string divisors;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      divisors += k == 12 && d.size() > 13 ? ", ..." : k > 12 && k + 1 < d.size() ? "" : (k ? ", " : "") + std::to_string(d[k]);
+    if (named("--heat-interval") || !named("--coupling-interval"))
+      throw ParameterError("heat-interval", "--heat-interval " + std::to_string(o.heat_interval) +
+                                                " does not divide the coupling interval (" +
+                                                (named("--coupling-interval") ? "--coupling-interval " : "") +
+                                                std::to_string(o.coupling_interval) +
+                                                (named("--coupling-interval") ? "" : ", the default") +
+                                                "); allowed: a divisor of it: " + divisors);
+    throw ParameterError("coupling-interval", "--coupling-interval " + std::to_string(o.coupling_interval) +
+                                                  " is not a multiple of the heat interval (" +
+                                                  std::to_string(o.heat_interval) + ", the default); allowed: a "
+                                                  "multiple of " + std::to_string(o.heat_interval));
+  }
+  // the central band: the coal's share of the burden volume x width unless given, inside the slot
+  o.band_width = g.band_width.value_or(coal_volume_share(o) * o.width);
+  if (!Range::open(0.0, o.width).contains(o.band_width)) {
+    const std::string range = examples::describe(Range::open(0.0, o.width), "m");
+    if (g.band_width)
+      throw ParameterError("band-width", "--band-width " + examples::num(o.band_width) + " m is not inside the slot (" +
+                                             width.str("width", "m") + "); allowed: " + range);
+    const char* option = o.coal == 0 ? "--coal" : "--ore";
+    throw ParameterError(option + 2, std::string(option) + " 0 makes the central band's default width (the coal's share "
+                                     "of the burden volume x the width) " + examples::num(o.band_width) +
+                                     " m, not inside the slot; allowed: a --band-width " + range + " with it");
+  }
 }
 
 /// Solid volume of the burden, m^3.
@@ -259,10 +379,7 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   g.screw_length = o.screw;
   g.opening_width = o.opening;
   g.trough_depth = o.trough;
-  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height, and the
-  // central-coal pour's stands 22 % higher (thesis preset: 8.49 m against 6.94 m, 2.6 bed heights):
-  // room for 2.8 bed heights (2.4 held 18,026 of the thesis's 18,500 spheres in a central band)
-  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, 2.8 * bed_height(o) + 0.5 - o.height);
+  g.headroom = o.headroom;  // apply_preset's: from the bed unless given
   g.wall_material = 2;
   ss.species = {{o.ore, o.ore_diameter, 0}, {o.coal, o.coal_diameter, 1}};
   ss.dt = o.dt;
@@ -313,10 +430,10 @@ inline MaterialTable materials(const Options& o) {
   }
   ore.density = o.ore_density;
   coal.density = o.coal_density;
-  if (o.ore_conductivity > 0) ore.conductivity = o.ore_conductivity;
-  if (o.coal_conductivity > 0) coal.conductivity = o.coal_conductivity;
-  if (o.ore_heat_capacity > 0) ore.heat_capacity = o.ore_heat_capacity;
-  if (o.coal_heat_capacity > 0) coal.heat_capacity = o.coal_heat_capacity;
+  ore.conductivity = o.ore_conductivity;  // apply_preset's: from --thermal unless given
+  coal.conductivity = o.coal_conductivity;
+  ore.heat_capacity = o.ore_heat_capacity;
+  coal.heat_capacity = o.coal_heat_capacity;
   Material wall = ore;
   wall.name = "wall";
   wall.friction = o.wall_friction;
@@ -1063,6 +1180,41 @@ inline std::string settings_summary(const Options& o, const std::string& program
   return s.str();
 }
 
+/// --check-options: the resolved settings, each by its option (examples::print_settings);
+/// `extra`: a driver's own (burden_distribution: --burden).
+inline void print_settings(std::ostream& out, const CLI::App& app, const Options& o, const std::string& program,
+                           const std::vector<std::pair<std::string, std::string>>& extra = {}) {
+  using examples::num;
+  std::vector<std::pair<std::string, std::string>> values = {
+      {"--preset", o.preset}, {"--thermal", o.thermal}, {"--gas-law", o.gas_law},
+      {"--ore", std::to_string(o.ore)}, {"--coal", std::to_string(o.coal)}, {"--ore-diameter", num(o.ore_diameter)},
+      {"--ore-density", num(o.ore_density)}, {"--ore-conductivity", num(o.ore_conductivity)},
+      {"--ore-heat-capacity", num(o.ore_heat_capacity)}, {"--coal-diameter", num(o.coal_diameter)},
+      {"--coal-density", num(o.coal_density)}, {"--coal-conductivity", num(o.coal_conductivity)},
+      {"--coal-heat-capacity", num(o.coal_heat_capacity)}, {"--emissivity", num(o.emissivity)},
+      {"--youngs-modulus", num(o.youngs)}, {"--poisson", num(o.poisson)}, {"--friction", num(o.friction)},
+      {"--wall-friction", num(o.wall_friction)}, {"--rolling-friction", num(o.rolling)},
+      {"--restitution", num(o.restitution)}, {"--dt", num(o.dt)}, {"--width", num(o.width)},
+      {"--height", num(o.height)}, {"--taper", num(o.taper)}, {"--screw-length", num(o.screw)},
+      {"--opening", num(o.opening)}, {"--along-screw", num(o.along_screw)}, {"--trough-depth", num(o.trough)},
+      {"--headroom", num(o.headroom)}, {"--band-width", num(o.band_width)}, {"--rates", examples::nums(o.rates)},
+      {"--start-temperature", num(o.start_temperature)}, {"--inlet-temperature", num(o.inlet_temperature)},
+      {"--inlet-velocity", num(o.inlet_velocity)}, {"--inlet-height", num(o.inlet_height)},
+      {"--inlet-width", num(o.inlet_width)}, {"--gas-density", num(o.gas_density)},
+      {"--gas-viscosity", num(o.gas_viscosity)}, {"--gas-conductivity", num(o.gas_conductivity)},
+      {"--gas-heat-capacity", num(o.gas_heat_capacity)}, {"--gas-prandtl", num(o.gas_prandtl)},
+      {"--settle-time", num(o.settle_time)}, {"--gas-start", num(o.gas_start)}, {"--end-time", num(o.end_time)},
+      {"--sample-every", num(o.sample_every)}, {"--snapshot-every", num(o.snapshot_every)},
+      {"--average-window", num(o.average_window)}, {"--coupling-interval", std::to_string(o.coupling_interval)},
+      {"--heat-interval", std::to_string(o.heat_interval)}, {"--gas-tolerance", num(o.gas_tolerance)},
+      {"--gas-iterations", std::to_string(o.gas_iterations)}, {"--threads", std::to_string(o.threads)},
+      {"--seed", std::to_string(o.seed)}, {"--out", o.out}, {"--progress-seconds", num(o.progress_seconds)},
+      {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)}};
+  values.insert(values.end(), extra.begin(), extra.end());
+  examples::add_checkpoint_settings(values, o.checkpoints);
+  examples::print_settings(out, app, examples::checked_before_pour(program), values);
+}
+
 /// Label of rate k: "7.228 kg/s (thesis 18.07)" when the preset scaled the thesis's rate.
 inline std::string rate_label(const Options& o, std::size_t k) {
   std::string s = io::format_number(o.rates[k], 4) + " kg/s";
@@ -1125,7 +1277,14 @@ double pour_and_settle(StudyT& study, const Options& o, const std::string& progr
               << (settled ? "the settled bed" : "settling, at t = " + io::format_number(solver.time(), 6) + " s") << "\n";
     if (settled) return std::numeric_limits<double>::quiet_NaN();
   } else {
-    study.pour();
+    try {
+      study.pour();
+    } catch (const ParameterError& e) {  // found only as they are poured: the cloud's height is random
+      if (e.parameter() != "particle count") throw;
+      throw ParameterError("ore", "the " + std::to_string(o.ore) + " ore (--ore) and " + std::to_string(o.coal) +
+                                      " coal (--coal) spheres are too many for the slot's domain, " +
+                                      examples::num(o.headroom) + " m above it (--headroom): " + e.what());
+    }
     std::cout << program << ": " << solver.size() << " spheres poured; " << solver.time_step_report().str() << "\n";
   }
   io::Progress progress(static_cast<std::uint64_t>(o.settle_time / o.dt), io::ProgressEvery::wall_seconds(o.progress_seconds));
