@@ -39,6 +39,8 @@
 #include <burden/io/png.hpp>
 #include <burden/io/vtk_grid.hpp>
 
+#include "option_checks.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -49,6 +51,7 @@
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -798,20 +801,20 @@ void band_means(const FieldSeries& f, const Window& w, double band, double lo, d
   T = sm > 0 ? smT / sm : nan;
 }
 
-/// The steady bed temperature of each case, fitted to its curve from `from` s of hot gas on (0:
+/// The steady bed temperature of each case, fitted to its curve from `from` s of hot gas on (none:
 /// from a third of the case's own end), and, where every case has one, T_inf against the rate:
 /// a line, and each rate's residual beside its own uncertainty (linear if they are within it).
-void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md) {
+void steady_temperatures(const std::vector<HeatCase>& cases, std::optional<double> from, Md& md) {
   std::vector<double> rates, t_inf, u;
   bool all = true;
   md << "Steady bed temperature (analysis::fit_approach: T_inf - A exp(-t / tau) fitted to each curve from "
-     << (from > 0 ? num(from, 3) + " s" : std::string("a third of its end")) << " on; uncertainty: twice the fit's "
+     << (from ? num(*from, 3) + " s" : std::string("a third of its end")) << " on; uncertainty: twice the fit's "
         "standard error plus the change of T_inf when only the later half is fitted (at the same tau); 'reached' where tau is "
         "within the fitted window or what is left is within the curve's scatter):\n\n"
      << "| case | rate (kg/s) | fitted from (s) | T at the end (C) | T_inf (C) | tau (s) | still to rise (K) | "
         "rising at the end (K/s) | scatter (K rms) | reached |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const HeatCase& h : cases) {
-    const double f = from > 0 ? from : h.t.back() / 3;
+    const double f = from ? *from : h.t.back() / 3;
     try {
       const analysis::Approach a = analysis::fit_approach(h.t, h.T, f);
       md << "| " << h.name << " | " << num(h.rate, 4) << " | " << num(f, 3) << " | " << num(h.T.back(), 4) << " | "
@@ -853,7 +856,7 @@ void steady_temperatures(const std::vector<HeatCase>& cases, double from, Md& md
   md << "\n\n";
 }
 
-void chapter5(const std::vector<std::string>& dirs, double steady_from, const fs::path& out, Md& md) {
+void chapter5(const std::vector<std::string>& dirs, std::optional<double> steady_from, const fs::path& out, Md& md) {
   md << "## Chapter 5: discharge rate and heating (discharge_rate)\n\n";
   std::vector<HeatCase> cases = read_heat_cases(dirs);
   // the thesis's order, highest rate first, whichever folders the cases came from
@@ -997,24 +1000,35 @@ int main(int argc, char** argv) {
   std::vector<std::string> ch5, ch6;
   std::string out = "thesis_comparison_out";
   int last_windows = 3;
-  double screw_fraction = 0.3, band_share = 0.201, steady_from = 0.0;
+  double screw_fraction = 0.3, band_share = 0.201;
+  std::optional<double> steady_from;  // none: a third of each case's own end
+  bool check_options = false;
   app.add_option("--slot", slots, "an rs_slot output folder and its label, DIR=LABEL (repeat; the first is the reference)");
   app.add_option("--ch5", ch5, "discharge_rate output folders (repeat: their cases are compared together)");
   app.add_option("--steady-from", steady_from,
-                 "time of hot gas (s) from which each ch. 5 curve is fitted for its steady temperature (0: a third "
-                 "of the case's own end)")
-      ->check(CLI::Range(0.0, 1e9));
+                 "time of hot gas (s) from which each ch. 5 curve is fitted for its steady temperature (default: a "
+                 "third of the case's own end)")
+      ->check(examples::non_negative("s"));
   app.add_option("--ch6", ch6, "burden_distribution output folders (repeat: their cases are compared together)");
   app.add_option("--band-share", band_share,
                  "central band's share of the width for ch. 6 (default 0.201: the coal's share of the burden's volume "
-                 "at the thesis's 10,000 ore of 60 mm and 8,500 coal of 40 mm, the example's default band)");
+                 "at the thesis's 10,000 ore of 60 mm and 8,500 coal of 40 mm, the example's default band)")
+      ->check(examples::allowed(burden::Range::open(0, 1)))->capture_default_str();
   app.add_option("--last-windows", last_windows, "averaging windows at the end of an rs_slot run that make its final field")
-      ->check(CLI::Range(1, 1000));
+      ->check(examples::allowed<int>(burden::Range::closed(1, 1000)))->capture_default_str();
   app.add_option("--screw-fraction", screw_fraction, "screw length / slot width (rs_slot's default 0.3)")
-      ->check(CLI::Range(0.0, 0.5));
-  app.get_option("--band-share")->check(CLI::Range(0.0, 1.0));
+      ->check(examples::allowed(burden::Range::open(0, 0.5)))->capture_default_str();
   app.add_option("--out", out, "output folder (figures and comparison.md)");
+  app.add_flag("--check-options", check_options, "check the options, print the settings, and exit without reading any run");
   CLI11_PARSE(app, argc, argv);
+  if (check_options) {
+    using examples::num;
+    examples::print_settings(std::cout, app, "thesis_comparison: options checked; the settings:",
+                             {{"--steady-from", steady_from ? num(*steady_from) : "a third of each case's end"},
+                              {"--band-share", num(band_share)}, {"--last-windows", std::to_string(last_windows)},
+                              {"--screw-fraction", num(screw_fraction)}, {"--out", out}});
+    return 0;
+  }
   try {
     fs::create_directories(out);
     Md md;
