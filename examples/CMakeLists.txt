@@ -98,6 +98,27 @@ if(BURDEN_BUILD_TESTS)
                        FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution"
                        PASS_REGULAR_EXPRESSION "\\| again \\| 0 \\| 0 \\| 100\\.0 % \\| [^|]+ \\| 0 / 0 \\|")
 
+  # Every numeric option of every driver through its boundaries and past them, with --check-options
+  # (parse, check, print the settings; no run): each value past a boundary refused by the option's
+  # name, each on one accepted and used (check_options.cmake reads options/*.cases). Seconds.
+  set(_cases ${CMAKE_CURRENT_SOURCE_DIR}/options)
+  # burden_options_test(<driver> <cases files, '|' separated> [-D... for check_options.cmake])
+  function(burden_options_test name cases)
+    add_test(NAME "example: ${name} options" COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> "-DCASES=${cases}"
+             ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_options.cmake)
+    set_tests_properties("example: ${name} options" PROPERTIES LABELS "example" TIMEOUT 120)
+  endfunction()
+  burden_options_test(rs_slot "${_cases}/rs_slot.cases" "-DPREFIX=--preset|tiny")
+  burden_options_test(discharge_rate "${_cases}/heat.cases" "-DPREFIX=--preset|tiny")
+  burden_options_test(burden_distribution "${_cases}/heat.cases|${_cases}/burden_distribution.cases" "-DPREFIX=--preset|tiny")
+  burden_options_test(thesis_comparison "${_cases}/thesis_comparison.cases")
+  if(TARGET rs_slot_ranks)  # on one rank: the options are rs_slot's, through its own main
+    string(REPLACE ";" "|" _launch_one "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};1;${MPIEXEC_PREFLAGS}")
+    burden_options_test(rs_slot_ranks "${_cases}/rs_slot_ranks.cases" "-DPREFIX=--preset|tiny" "-DLAUNCH=${_launch_one}")
+    set_tests_properties("example: rs_slot_ranks options" PROPERTIES LABELS "example;mpi"
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+  endif()
+
   # The thesis presets are too long for CI; their scenes are built and poured here (a second each,
   # a dozen steps): the ch. 6 central-coal pour once did not fit its domain, found only by a long run.
   foreach(name rs_slot discharge_rate burden_distribution)
