@@ -3,6 +3,13 @@ cmake_minimum_required(VERSION 3.20)
 project(burden VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Header-only C++20 CFD-DEM of dense moving beds")
 
+# include/burden/version.hpp says the same version to the code (checkpoints record it)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/burden/version.hpp _burden_version_line
+     REGEX "^#define BURDEN_VERSION_STRING ")
+if(NOT _burden_version_line MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/burden/version.hpp (${_burden_version_line}) differs from project(VERSION ${PROJECT_VERSION})")
+endif()
+
 # Top-level builds get the extras on by default; add_subdirectory() consumers get only the target.
 set(_burden_top OFF)
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)

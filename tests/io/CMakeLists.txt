@@ -11,5 +11,7 @@ if(ZLIB_FOUND)
 endif()
 
 # Checkpoints: restarts bit for bit with gas and heat on, refusals, atomic writes (a forked child
-# killed mid-write), the stop signal.
-burden_test(test_checkpoint SOURCES test_checkpoint.cpp)
+# killed mid-write), the stop signal; format versions, against files kept from earlier builds
+# (checkpoints/README.md).
+burden_test(test_checkpoint SOURCES test_checkpoint.cpp test_checkpoint_versions.cpp)
+target_compile_definitions(test_checkpoint PRIVATE BURDEN_CHECKPOINT_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/checkpoints")

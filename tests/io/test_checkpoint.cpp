@@ -264,7 +264,8 @@ TEST_CASE("checkpoint: another model, version, scene, a truncated or corrupted f
     b[8] = 9;
     write_bytes(bad, b);
     ColdStudy c(tiny_settings(20, 10), tiny_materials());
-    CHECK_THAT(refusal(bad, c), Catch::Contains("format version 9; this build reads version 1"));
+    CHECK_THAT(refusal(bad, c), Catch::Contains("written in format version 9 by burden ") &&
+                                    Catch::Contains("reads format versions 1 to 2"));
   }
   SECTION("not a checkpoint") {
     write_bytes(bad, "hello, this is not a checkpoint at all");

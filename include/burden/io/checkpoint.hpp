@@ -14,19 +14,38 @@
 //
 // Format (all integers little-endian, as the doubles are; a big-endian reader refuses the file):
 //   bytes 0-7   magic "BURDENCK"
-//         8-11  format version (u32), checkpoint_format_version
+//         8-11  format version (u32): checkpoint_format_version when this build writes it
 //         12-15 byte-order mark 0x01020304
 //         16-23 header size H (u64)
-//         24..  header: the model's composition (string), the section count (u32), and per section
-//               its name (string), offset into the payload (u64), size (u64) and CRC-32 (u32)
+//         24..  header: the model's composition (string), from version 2 the build that wrote the
+//               file (string, checkpoint_writer()), the section count (u32), and per section its
+//               name (string), offset into the payload (u64), size (u64) and CRC-32 (u32)
 //         then  the header's CRC-32 (u32), then the payload: the sections, back to back.
 // A string is its length (u64) and bytes; a vector its element count (u64) and elements.
 // Only the sections a model has are written: a DEM-only model has no "gas", "coupling" or "heat".
 //
-// Version policy: the version changes whenever a section's layout changes; a reader takes its own
-// version only (no conversion of old files), and says so. The composition string (contact law,
-// history size, particle fields, drag law, porosity map, mesh dimension, heat mechanisms) must
-// match exactly: a checkpoint is refused by a model of another composition, whatever its name.
+// Versions. The rule: the format version goes up by one whenever what a file holds changes in a
+// way the previous build's reader would misread or refuse: the fixed part, the header, a
+// section's layout (a field added, removed, reordered or retyped), a section renamed, split or
+// added, the composition string; for burden's own sections (library and example drivers alike).
+// Each bump keeps the reader of the old version: a migration (a missing field gets its documented
+// default, a layout that grew gets zero or derived values and says so), or, where none is
+// possible, a refusal that names the version that wrote the file and the version that reads it
+// and what to do; and tests/io/checkpoints/ gets a file written by the last build of the old
+// version, which the tests load (tests/io/test_checkpoint_versions.cpp). A program's own "app:"
+// sections outside burden are its own to version (read version() and writer() here, or put a
+// version in the section).
+//   1  builds 8427580 to ff1962c (December 2026): no record of the build. The library's sections
+//      kept one layout through all of them.
+//   2  the header names the build that wrote the file. Every other byte is as in version 1: a
+//      version-1 file reads as version 2 without a build.
+// From version 2 on every version begins as version 2 does (bytes 0-23, the header's CRC-32 after
+// the header, the header's composition and writer strings first), so that a reader can name the
+// build of a later file it cannot read.
+//
+// Composition: the string (contact law, history size, particle fields, drag law, porosity map,
+// mesh dimension, heat mechanisms) must match exactly: a checkpoint is refused by a model of
+// another composition, whatever its name.
 //
 // Writes are atomic: the file goes to <path>.tmp, is flushed and fsync()ed, then rename()d over
 // <path> (and the folder fsync()ed); a crash during a write leaves the previous checkpoint intact.
@@ -57,11 +76,38 @@
 #include <unistd.h>
 
 #include "../core/error.hpp"
+#include "../version.hpp"
 
 namespace burden::io {
 
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+/// The version this build writes (see "Versions" above), and the oldest it reads.
+inline constexpr std::uint32_t checkpoint_format_version = 2;
+inline constexpr std::uint32_t checkpoint_oldest_version = 1;
 inline constexpr char checkpoint_magic[8] = {'B', 'U', 'R', 'D', 'E', 'N', 'C', 'K'};
+
+namespace detail {
+inline std::string& build_id_storage() {
+  static std::string id;
+  return id;
+}
+}  // namespace detail
+
+/// A program names its build (the examples: "git <describe>", set by a source their CMake
+/// generates); it goes into every checkpoint's writer string. Empty by default.
+inline void set_build_id(std::string id) { detail::build_id_storage() = std::move(id); }
+inline const std::string& build_id() { return detail::build_id_storage(); }
+
+/// The build a checkpoint written now names as its writer: "burden 0.1.0" and, where the program
+/// named it, the build ("burden 0.1.0, git ff1962c-dirty").
+inline std::string checkpoint_writer() {
+  std::string s = std::string("burden ") + BURDEN_VERSION_STRING;
+  if (!build_id().empty()) s += ", " + build_id();
+  return s;
+}
+/// This build as messages name it: "format version 2 by burden 0.1.0, git ff1962c".
+inline std::string checkpoint_reader_build() {
+  return "format version " + std::to_string(checkpoint_format_version) + " by " + checkpoint_writer();
+}
 
 /// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib's crc32(): crc32("123456789")
 /// is 0xCBF43926. Chain calls by passing the last result.
@@ -156,8 +202,10 @@ class SectionOut {
 /// checked and a short section throws CheckpointError naming it.
 class SectionIn {
  public:
-  SectionIn(std::string path, std::string name, const char* data, std::size_t size)
-      : path_(std::move(path)), name_(std::move(name)), p_(data), end_(data + size) {}
+  /// `origin`: who wrote the file, for the messages of a layout that does not read
+  /// (CheckpointReader::written_by()); empty: not said.
+  SectionIn(std::string path, std::string name, const char* data, std::size_t size, std::string origin = {})
+      : path_(std::move(path)), name_(std::move(name)), origin_(std::move(origin)), p_(data), end_(data + size) {}
 
   template <class... T>
   SectionIn& get(T&... v) {
@@ -179,7 +227,8 @@ class SectionIn {
   std::size_t left() const noexcept { return static_cast<std::size_t>(end_ - p_); }
   /// Every byte must have been read: a section longer than its reader expects is another layout.
   void finish() const {
-    if (left() != 0) fail(std::to_string(left()) + " bytes left unread: the section's layout differs from this build's");
+    if (left() != 0)
+      fail(std::to_string(left()) + " bytes left unread: the section's layout differs from this build's" + versions());
   }
   [[noreturn]] void fail(const std::string& message) const { throw CheckpointError(path_, name_, message); }
   const std::string& name() const noexcept { return name_; }
@@ -199,7 +248,11 @@ class SectionIn {
   void need(std::size_t n, const char* what) const {
     if (n > left())
       fail(std::string("truncated: ") + what + " needs " + std::to_string(n) + " bytes, " + std::to_string(left()) +
-           " left in the section");
+           " left in the section" + versions());
+  }
+  /// " (the file: format version 1 by ...; this build: format version 2 by burden 0.1.0)", where known.
+  std::string versions() const {
+    return origin_.empty() ? std::string() : " (the file: " + origin_ + "; this build: " + checkpoint_reader_build() + ")";
   }
   template <class T>
   void get_one(T& v) {
@@ -233,7 +286,7 @@ class SectionIn {
       p_ += sizeof(T);
     }
   }
-  std::string path_, name_;
+  std::string path_, name_, origin_;
   const char* p_;
   const char* end_;
 };
@@ -339,7 +392,7 @@ class CheckpointWriter {
   /// Everything before the payload: the fixed part, the header and its CRC.
   std::string head() const {
     SectionOut header;
-    header.put(composition_, static_cast<std::uint32_t>(sections_.size()));
+    header.put(composition_, checkpoint_writer(), static_cast<std::uint32_t>(sections_.size()));
     std::uint64_t offset = 0;
     for (const auto& [name, s] : sections_) {
       const std::string& b = s.bytes();
@@ -383,10 +436,18 @@ class CheckpointReader {
     const auto hsize = head.read<std::uint64_t>();
     if (bom != 0x01020304u)
       fail("file", "written on a machine of the other byte order (mark 0x" + hex(bom) + ", expected 0x01020304)");
-    if (version_ != checkpoint_format_version)
-      fail("file", "format version " + std::to_string(version_) + "; this build reads version " +
-                       std::to_string(checkpoint_format_version) + " only (write a new checkpoint with this build)");
-    if (hsize > data_.size() - fixed || data_.size() - fixed - hsize < 4)
+    const bool header_fits = hsize <= data_.size() - fixed && data_.size() - fixed - hsize >= 4;
+    if (version_ > checkpoint_format_version)  // a later build's: name it where its header says
+      fail("file", "written in format version " + std::to_string(version_) + later_writer(hsize, header_fits) +
+                       "; this build (" + checkpoint_writer() + ") reads format versions " +
+                       std::to_string(checkpoint_oldest_version) + " to " + std::to_string(checkpoint_format_version) +
+                       ": go on with a build that reads version " + std::to_string(version_) +
+                       " (the one that wrote it, or a later one)");
+    if (version_ < checkpoint_oldest_version)
+      fail("file", "format version " + std::to_string(version_) + " was never written by burden; this build (" +
+                       checkpoint_writer() + ") reads format versions " + std::to_string(checkpoint_oldest_version) +
+                       " to " + std::to_string(checkpoint_format_version));
+    if (!header_fits)
       fail("header", "truncated: the header needs " + std::to_string(hsize + 4) + " bytes after the first " +
                          std::to_string(fixed) + ", the file has " + std::to_string(data_.size() - fixed));
     const char* h = data_.data() + fixed;
@@ -396,6 +457,7 @@ class CheckpointReader {
       fail("header", "corrupted: its CRC-32 is 0x" + hex(crc32(h, hsize)) + ", the file says 0x" + hex(stored));
     SectionIn header(path_, "header", h, hsize);
     header.get(composition_);
+    if (version_ >= 2) header.get(writer_);  // version 1 recorded no build
     const auto count = header.read<std::uint32_t>();
     for (std::uint32_t k = 0; k < count; ++k) {
       Entry e;
@@ -427,7 +489,17 @@ class CheckpointReader {
   }
 
   const std::string& path() const noexcept { return path_; }
+  /// The format version the file was written in (checkpoint_oldest_version to
+  /// checkpoint_format_version), and the build that wrote it (checkpoint_writer() of that build;
+  /// empty for version 1, which recorded none).
   std::uint32_t version() const noexcept { return version_; }
+  const std::string& writer() const noexcept { return writer_; }
+  /// For messages: "format version 2 by burden 0.1.0, git ff1962c", or for version 1 "format
+  /// version 1 by a build of December 2026 (it recorded none)".
+  std::string written_by() const {
+    return "format version " + std::to_string(version_) + " by " +
+           (writer_.empty() ? std::string("a build of December 2026 (it recorded none)") : writer_);
+  }
   const std::string& composition() const noexcept { return composition_; }
   const std::vector<Entry>& sections() const noexcept { return entries_; }
   std::size_t file_size() const noexcept { return data_.size(); }
@@ -439,28 +511,45 @@ class CheckpointReader {
   /// Section `name`; throws CheckpointError if the file has none.
   SectionIn section(std::string_view name) const {
     for (const Entry& e : entries_)
-      if (e.name == name) return SectionIn(path_, e.name, data_.data() + payload_ + e.offset, e.size);
+      if (e.name == name) return SectionIn(path_, e.name, data_.data() + payload_ + e.offset, e.size, written_by());
     std::string list;
     for (const Entry& e : entries_) list += (list.empty() ? "" : ", ") + e.name;
-    fail(std::string(name), "missing: the checkpoint has the sections " + list);
+    fail(std::string(name), "missing: the checkpoint has the sections " + list + " (" + written_by() + ")");
   }
   /// Refuse a checkpoint of another model composition.
   void require_composition(const std::string& mine) const {
     if (composition_ != mine)
       fail("header", "written by a model of another composition; this model is\n  " + mine +
-                         "\nthe checkpoint's\n  " + composition_);
+                         "\nthe checkpoint's (" + written_by() + ")\n  " + composition_);
   }
 
  private:
   [[noreturn]] void fail(const std::string& section, const std::string& message) const {
     throw CheckpointError(path_, section, message);
   }
+  /// ", by <writer>" of a later version's file, read as version 2 lays it out (the part every
+  /// later version keeps), or "" where that part does not parse.
+  std::string later_writer(std::uint64_t hsize, bool fits) const {
+    if (!fits) return "";
+    const char* h = data_.data() + 24;
+    std::uint32_t stored;
+    std::memcpy(&stored, h + hsize, 4);
+    if (crc32(h, hsize) != stored) return "";
+    try {
+      SectionIn header(path_, "header", h, hsize);
+      std::string composition, writer;
+      header.get(composition, writer);
+      return writer.empty() ? "" : " by " + writer;
+    } catch (const CheckpointError&) {
+      return "";
+    }
+  }
   static std::string hex(std::uint32_t v) {
     char b[16];
     std::snprintf(b, sizeof b, "%08X", v);
     return b;
   }
-  std::string path_, data_, composition_;
+  std::string path_, data_, composition_, writer_;
   std::uint32_t version_ = 0;
   std::uint64_t payload_ = 0;
   std::vector<Entry> entries_;
