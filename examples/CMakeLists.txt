@@ -4,7 +4,7 @@ find_package(CLI11 CONFIG QUIET)
 find_package(ZLIB QUIET)
 
 function(burden_example name)
-  add_executable(${name} ${ARGN})
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:burden_build_id>)
   target_link_libraries(${name} PRIVATE burden::burden burden_project_options)
   if(TARGET burden::openmp)
     target_link_libraries(${name} PRIVATE burden::openmp)
@@ -22,6 +22,18 @@ if(NOT TARGET CLI11::CLI11)
   message(WARNING "CLI11 not found (Debian: libcli11-dev): the examples are not built")
   return()
 endif()
+# The build the examples' checkpoints name (io::set_build_id, "git <describe>"): looked up at
+# every build, its source rewritten only when it changes (then one small file compiles and the
+# examples relink; nothing else does).
+set(_build_id_cpp ${CMAKE_CURRENT_BINARY_DIR}/burden_build_id.cpp)
+add_custom_target(burden_build_id_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${_build_id_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${_build_id_cpp}
+  COMMENT "burden build id")
+add_library(burden_build_id OBJECT ${_build_id_cpp})
+add_dependencies(burden_build_id burden_build_id_source)
+target_link_libraries(burden_build_id PRIVATE burden::burden)
+
 burden_example(rs_slot rs_slot.cpp)
 burden_example(discharge_rate discharge_rate.cpp)
 burden_example(burden_distribution burden_distribution.cpp)
