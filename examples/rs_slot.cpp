@@ -62,12 +62,8 @@ int run(const Options& o) {
   auto& solver = study.solver();
   const std::string out = o.out + "/";
   // rs_slot's own part of its checkpoints (section "app:rs_slot"; the part rs_slot_ranks shares is
-  // SlotRun's): rs_slot_ranks writes no height bands and no history.csv
-  struct Own {
-    double rest = 1, top = 0;
-    std::uint64_t history_bytes = 0;
-  } own;
-  static_assert(sizeof(Own) == 3 * 8, "Own has padding bytes");
+  // SlotRun's)
+  RsSlotOwn own;
   std::int32_t frame = 0;                       // snapshots written (particles_<frame>, gas_<frame>)
   std::unordered_map<std::uint64_t, int> band;  // colour band by initial height, follows recycling
   analysis::ResidenceTime residence;            // from the discharge's start: charged -> discharged
@@ -89,26 +85,43 @@ int run(const Options& o) {
   if (o.checkpoints.restart.empty()) {
     study.pour();
   } else {
+    std::optional<Migrated> migrated;  // a checkpoint of format version 1 before the shared sections
+    std::string written_by;
     io::load_checkpoint(o.checkpoints.restart, study, [&](const io::CheckpointReader& r) {
+      written_by = r.written_by();
       examples::check_run_options(r, o.run_options, "rs_slot", free_on_restart);
-      run.load(r, [&](auto& in) {  // the VTK series, as rs_slot_ranks writes them too
-        std::uint64_t frames = 0, gas_frames = 0;
-        in.get(frames, gas_frames);
-        frame = static_cast<std::int32_t>(std::max(frames, gas_frames));
-        series.load(in);
-        if constexpr (gas_on) gas_series.load(in);
-      });
-      handed_over = !r.has("app:rs_slot");
-      if (!handed_over) {
-        auto in = r.section("app:rs_slot");
-        std::vector<std::pair<std::uint64_t, int>> bands;
-        in.get(own, bands);
-        in.finish();
-        band.insert(bands.begin(), bands.end());
+      migrated = run.load(
+          r,
+          [&](auto& in) {  // the VTK series, as rs_slot_ranks writes them too
+            std::uint64_t frames = 0, gas_frames = 0;
+            in.get(frames, gas_frames);
+            frame = static_cast<std::int32_t>(std::max(frames, gas_frames));
+            series.load(in);
+            if constexpr (gas_on) gas_series.load(in);
+          },
+          solver.time());
+      std::vector<std::pair<std::uint64_t, int>> bands;
+      if (migrated) {
+        handed_over = migrated->driver != "rs_slot";
+        own = migrated->rs_slot;
+        bands = migrated->bands;
+      } else {
+        handed_over = !r.has("app:rs_slot");
+        if (!handed_over) {
+          auto in = r.section("app:rs_slot");
+          in.get(own, bands);
+          in.finish();
+        }
       }
+      band.insert(bands.begin(), bands.end());
     });
+    if (migrated) run.start_missing(*migrated, solver.particles(), solver.time());
     std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
-              << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+              << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << "; " << written_by << ")\n";
+    if (migrated) {
+      std::cout << "rs_slot: the checkpoint has " << migrated->driver << "'s layout of format version 1, migrated:\n";
+      for (const std::string& note : migrated->notes) std::cout << "  " << note << "\n";
+    }
     if (handed_over)
       std::cout << "rs_slot: the checkpoint is rs_slot_ranks': the study, the averaging windows, fields.csv, "
                    "tracers.csv, the residence times and the VTK series go on; history.csv begins at this time, and "
@@ -338,9 +351,10 @@ int run(const Options& o) {
     });
     residence.leave_all(removed, solver.time());
     progress.update(io::sample(solver));
-    // every 0.05 s of discharge, counted from its start as rs_slot_ranks counts: a run handed
-    // between the two samples at the same steps
-    if ((solver.step_count() - rs.discharge_from) % sample_every == 0) {
+    // every 0.05 s of discharge, counted from its start as rs_slot_ranks counts (a run handed
+    // between the two samples at the same steps), or as the build that wrote a migrated
+    // checkpoint counted
+    if (run.sample_due(solver.step_count(), sample_every)) {
       record("discharge", study.screws().discharged_mass(), o.rate * (solver.time() - t0));
       field.add(solver.particles());
       chosen.sample(solver.time() - t0, solver.particles(), o.dt);

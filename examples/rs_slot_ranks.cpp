@@ -57,10 +57,8 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   world.barrier();
 
   // rs_slot_ranks' own part of its checkpoints (section "app:rs_slot_ranks"; the part rs_slot
-  // shares is SlotRun's, below): rs_slot writes no totals.csv
-  struct Own {
-    std::uint64_t samples = 0, totals_bytes = 0;
-  } own;
+  // shares is SlotRun's, below)
+  RanksOwn own;
   // rank 0's accumulators: the solid fields averaged over windows, as rs_slot writes them, the
   // --snapshot-times windows, the residence times (the screws' and the charger's records are
   // every rank's) and the settled bed's own spheres (rs_slot's tracers.csv and maps)
@@ -74,21 +72,40 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   bool handed_over = false;  // restarted from a checkpoint of rs_slot
   parallel::DomainOutput<Model, MpiComm> vtk(world, o.out);
   const bool restarted = !o.checkpoints.restart.empty();
+  std::string written_by;  // of the checkpoint restarted from
   if (!restarted) {
     study.pour();
   } else {
+    std::optional<Migrated> migrated;  // a checkpoint of format version 1 before the shared sections
     study.load(o.checkpoints.restart, [&](const io::CheckpointReader& r) {  // every rank
+      written_by = r.written_by();
       examples::check_run_options(r, o.run_options, "rs_slot_ranks",
                                   "--threads, --progress-seconds, --balance-every, --discharge-time (a run goes on "
                                   "longer), the checkpoint options and the number of ranks");
-      run.load(r, [&](auto& in) { vtk.load(in); });
-      handed_over = !r.has("app:rs_slot_ranks");
-      if (!handed_over) {
-        auto in = r.section("app:rs_slot_ranks");
-        in.get(own);
-        in.finish();
+      migrated = run.load(r, [&](auto& in) { vtk.load(in); }, study.domain().local().time());
+      if (migrated) {
+        handed_over = migrated->driver != "rs_slot_ranks";
+        if (!handed_over) own = migrated->ranks;
+      } else {
+        handed_over = !r.has("app:rs_slot_ranks");
+        if (!handed_over) {
+          auto in = r.section("app:rs_slot_ranks");
+          in.get(own);
+          in.finish();
+        }
       }
     });
+    if (migrated) {
+      if (migrated->enter_residence || migrated->mark_tracers) {
+        const auto all = study.domain().gather_store();  // collective
+        if (root) run.start_missing(*migrated, all, study.domain().local().time());
+      }
+      if (root) {
+        std::cout << "rs_slot_ranks: the checkpoint (" << written_by << ") has " << migrated->driver
+                  << "'s layout of format version 1, migrated:\n";
+        for (const std::string& note : migrated->notes) std::cout << "  " << note << "\n";
+      }
+    }
   }
   auto& dom = study.domain();
   const std::uint64_t first_step = dom.local().step_count();  // of this process (the throughput below)
@@ -96,7 +113,8 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
   if (root) {
     if (restarted)
       std::cout << "rs_slot_ranks: restarted from " << o.checkpoints.restart << " at step " << dom.local().step_count()
-                << ", t = " << dom.local().time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << ")\n";
+                << ", t = " << dom.local().time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << "; "
+                << written_by << ")\n";
     if (handed_over)
       std::cout << "rs_slot_ranks: the checkpoint is rs_slot's: the study, the averaging windows, fields.csv, "
                    "tracers.csv, the residence times and the VTK series go on; totals.csv begins at this time\n";
@@ -261,7 +279,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
     });
     const double t = dom.local().time();
     if (root) residence.leave_all(removed, t);
-    const std::uint64_t k = dom.local().step_count() - rs.discharge_from;
+    const std::uint64_t k = run.steps_since_origin(dom.local().step_count());
     // the store gathered on rank 0 (collective) at most once a step: a sample and a window's end
     // (which, at a window of whole samples, fall on the same step) share it
     const bool sample = k % sample_every == 0, window_end = t >= rs.next_window - 0.5 * o.dt;

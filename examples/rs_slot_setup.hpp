@@ -181,6 +181,7 @@ class ChosenTimes {
   /// The file-name tag of time k: "at_55s".
   std::string tag(std::size_t k) const { return "at_" + io::format_number(times_[k], 6) + "s"; }
   bool empty() const noexcept { return times_.empty(); }
+  std::size_t size() const noexcept { return times_.size(); }
 
   /// Checkpoints: the chosen times (checked), which are written, and each open window's sums.
   template <class Out>
@@ -203,14 +204,59 @@ class ChosenTimes {
   std::vector<analysis::SlabField> fields_;
 };
 
+/// rs_slot's own part of its checkpoints (section "app:rs_slot"; rs_slot_ranks writes no height
+/// bands and no history.csv): the rest measure and bed top of the settling, history.csv's length.
+struct RsSlotOwn {
+  double rest = 1, top = 0;
+  std::uint64_t history_bytes = 0;
+};
+static_assert(sizeof(RsSlotOwn) == 3 * 8, "RsSlotOwn has padding bytes");
+/// rs_slot_ranks' own part (section "app:rs_slot_ranks"; rs_slot writes no totals.csv): the
+/// settling's sample count and totals.csv's length.
+struct RanksOwn {
+  std::uint64_t samples = 0, totals_bytes = 0;
+};
+
+/// What a checkpoint of format version 1 from before the shared sections (builds c4cf8e3 to
+/// 80b1131, each driver its own layout) held of the driver that wrote it, migrated by
+/// SlotRun::load; and what the migration had to make up, said in `notes`.
+struct Migrated {
+  std::string driver;  ///< the writer: "rs_slot" or "rs_slot_ranks"
+  RsSlotOwn rs_slot;   ///< rs_slot's
+  std::vector<std::pair<std::uint64_t, int>> bands;
+  RanksOwn ranks;      ///< rs_slot_ranks'
+  bool enter_residence = false, mark_tracers = false;  ///< SlotRun::start_missing's work
+  std::vector<std::string> notes;
+};
+
 /// What both slot drivers (rs_slot, rs_slot_ranks) keep of a run beyond the study, in checkpoint
 /// sections of one layout, so that each restarts the other's checkpoints: a run moves between a
 /// cluster's ranks and one machine. Sections: "app:slot_run" (the state below, the VTK series as
 /// the driver writes them, the averaging window), "app:slot_run:residence", "app:slot_run:times"
-/// (with --snapshot-times), "app:slot_run:tracers". A driver's own extras (rs_slot: the height
-/// bands, history.csv; rs_slot_ranks: totals.csv) go in a section of its own name; restarted by
-/// the other driver, those begin again at the restart. Values known on rank 0 only (phi, the
-/// byte counts) are rank 0's.
+/// (with --snapshot-times), "app:slot_run:tracers", and from format version 2
+/// "app:slot_run:sampling" (only in a run migrated from version 1 whose samples count from
+/// another step than the discharge's start). A driver's own extras (rs_slot: the height bands,
+/// history.csv; rs_slot_ranks: totals.csv) go in a section of its own name; restarted by the
+/// other driver, those begin again at the restart. Values known on rank 0 only (phi, the byte
+/// counts) are rank 0's.
+///
+/// The layouts of format version 1 that load() migrates (tests/io/checkpoints/README.md keeps a
+/// file of each; examples/test_slot_checkpoints.cpp loads them):
+///   rs_slot, c4cf8e3 to ababfff: "app:rs_slot" alone (its run state with the frame count, the
+///     rest measure, bed top and history.csv's length; the bands; both VTK series; the window);
+///   + "app:rs_slot:times" (93d84e6), + "app:options" (6038c78, checkpoint_options.hpp), +
+///     "app:rs_slot:residence" (bec4a04), + "app:rs_slot:tracers" with tracers.csv's length after
+///     the tracers (03a452a, to 80b1131);
+///   rs_slot_ranks, bd29d5b to 03a452a: "app:rs_slot_ranks" (run state with the settling's
+///     sample count and totals.csv's length; the VTK series; the window) with ":residence" and
+///     ":times"; + ":tracers" (305fbd4, to 80b1131);
+///   the shared sections (5f5fcf4 to ff1962c), read as they are.
+/// A section the older layout lacked gets what the build of that layout did without it: the
+/// residence times count from the checkpoint's time with its bed as the initial fill, the
+/// tracers mark its bed at its time (tracers.csv begins there), and a --snapshot-times window
+/// that began before the checkpoint cannot be made and is skipped. rs_slot's own samples counted
+/// from step 0, not from the discharge's start: a migrated run keeps that count
+/// ("app:slot_run:sampling"), so it goes on writing what the build that wrote it would have.
 struct SlotRun {
   struct State {
     std::int32_t phase = 0;   // 0: settling, 1: discharging
@@ -225,6 +271,13 @@ struct SlotRun {
   ChosenTimes& chosen;
   analysis::ResidenceTime& residence;
   analysis::Tracers& tracers;
+  /// The step the discharge's 0.05 s samples count from: empty, the discharge's start.
+  std::optional<std::uint64_t> sampling_from{};
+
+  /// Whether step `step` of the discharge is a sample step (every `every` steps).
+  bool sample_due(std::uint64_t step, std::uint64_t every) const { return steps_since_origin(step) % every == 0; }
+  /// Steps since the samples' origin (the discharge's start, or a migrated run's own).
+  std::uint64_t steps_since_origin(std::uint64_t step) const { return step - sampling_from.value_or(state.discharge_from); }
 
   /// `series(out)` writes the VTK series into the section (the layout of
   /// parallel::DomainOutput::save: two frame counts, then the particle and the gas io::VtkSeries).
@@ -237,13 +290,24 @@ struct SlotRun {
     residence.save(w.section("app:slot_run:residence"));
     if (!chosen.empty()) chosen.save(w.section("app:slot_run:times"));
     tracers.save(w.section("app:slot_run:tracers"));
+    if (sampling_from) w.section("app:slot_run:sampling").put(*sampling_from);
   }
-  /// Throws ParameterError("restart") for a checkpoint of a build before the shared sections.
+  /// Reads the shared sections, or migrates a file of a driver's own earlier layout (above), of
+  /// a study whose time is `time` (s). `series(in)` reads the VTK series as save() wrote them.
+  /// Returns, for a migrated file, its driver's own state and what remains to do once the bed is
+  /// at hand (start_missing); nothing for the shared sections (each driver reads its own section).
+  /// Throws ParameterError("restart") for a file with neither.
   template <class Series>
-  void load(const io::CheckpointReader& r, Series&& series) {
-    if (!r.has("app:slot_run"))
-      throw ParameterError("restart", "--restart " + r.path() + ": a checkpoint of an older build of the slot "
-                                      "drivers (no section 'app:slot_run'); this build cannot go on from it");
+  std::optional<Migrated> load(const io::CheckpointReader& r, Series&& series, double time) {
+    if (!r.has("app:slot_run")) {
+      if (r.has("app:rs_slot")) return load_rs_slot_v1(r, series, time);
+      if (r.has("app:rs_slot_ranks")) return load_ranks_v1(r, series, time);
+      throw ParameterError("restart", "--restart " + r.path() + " (" + r.written_by() +
+                                          ") holds no slot driver's sections (app:slot_run, or app:rs_slot or "
+                                          "app:rs_slot_ranks of the builds before them); this build (" +
+                                          io::checkpoint_reader_build() +
+                                          ") restarts the checkpoints of rs_slot and rs_slot_ranks");
+    }
     auto in = r.section("app:slot_run");
     in.get(state);
     series(in);
@@ -260,6 +324,140 @@ struct SlotRun {
     auto ts = r.section("app:slot_run:tracers");
     tracers.load(ts);
     ts.finish();
+    sampling_from.reset();
+    if (r.has("app:slot_run:sampling")) {
+      auto sm = r.section("app:slot_run:sampling");
+      sampling_from = sm.read<std::uint64_t>();
+      sm.finish();
+    }
+    return std::nullopt;
+  }
+  /// After a migration: the residence times and the tracers a layout lacked start from the bed
+  /// `all` at `time` (on ranks, rank 0 with the gathered store).
+  template <class P>
+  void start_missing(const Migrated& m, const P& all, double time) {
+    if (m.enter_residence) residence.enter_all(all, time);
+    if (m.mark_tracers) tracers.mark(all, time);
+  }
+
+ private:
+  /// Past one io::VtkSeries::save() (a count, then time, file and part per entry), copied into
+  /// `out` where it is given.
+  template <class In>
+  static void copy_series(In& in, io::SectionOut* out) {
+    const auto n = in.template read<std::uint64_t>();
+    if (n > in.left()) in.fail("truncated: " + std::to_string(n) + " series entries do not fit the section");
+    if (out) out->put(n);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      double t = 0;
+      std::string file;
+      int part = 0;
+      in.get(t, file, part);
+      if (out) out->put(t, file, part);
+    }
+  }
+  /// The sections a version-1 layout may lack, as the build of that layout did without them.
+  void optional_sections(const io::CheckpointReader& r, const std::string& prefix, Migrated& m, double time) {
+    if (r.has(prefix + ":residence")) {
+      auto rt = r.section(prefix + ":residence");
+      residence.load(rt);
+      rt.finish();
+    } else if (state.phase == 1) {
+      m.enter_residence = true;
+      m.notes.push_back("no residence times (a build before bec4a04): they count from its time, its bed as the "
+                        "initial fill");
+    }
+    if (r.has(prefix + ":times")) {
+      if (!chosen.empty()) {
+        auto ct = r.section(prefix + ":times");
+        chosen.load(ct);
+        ct.finish();
+      }
+    } else if (!chosen.empty() && state.phase == 1) {  // a build before --snapshot-times
+      std::string skipped;
+      const double td = time - state.t0;
+      for (std::size_t k = 0; k < chosen.size(); ++k)
+        if (chosen.window_start(k) < td) {
+          chosen.written(k);
+          skipped += (skipped.empty() ? "" : ", ") + io::format_number(chosen.time(k), 6) + " s";
+        }
+      m.notes.push_back("no --snapshot-times windows (a build before 93d84e6): those open at its time (" +
+                        io::format_number(td, 6) + " s of discharge) cannot be made and are skipped" +
+                        (skipped.empty() ? std::string(" (none)") : ": " + skipped));
+    }
+    if (r.has(prefix + ":tracers")) {
+      auto ts = r.section(prefix + ":tracers");
+      tracers.load(ts);
+      state.tracers_bytes = ts.read<std::uint64_t>();  // tracers.csv's length came last
+      ts.finish();
+    } else if (state.phase == 1) {
+      m.mark_tracers = true;
+      m.notes.push_back("no tracers (a build before 03a452a): its bed is marked at its time, tracers.csv begins "
+                        "there");
+    }
+  }
+  /// rs_slot's layouts of format version 1 (c4cf8e3 to 80b1131).
+  template <class Series>
+  Migrated load_rs_slot_v1(const io::CheckpointReader& r, Series& series, double time) {
+    Migrated m;
+    m.driver = "rs_slot";
+    auto in = r.section("app:rs_slot");
+    std::int32_t phase = 0, frame = 0, window = 0;
+    std::uint32_t padding = 0;  // the old run state was one struct, with 4 padding bytes here
+    State st;
+    RsSlotOwn own;
+    double next_snapshot = 0, next_window = 0;
+    std::uint64_t particles_start = 0, discharge_from = 0, fields_bytes = 0;
+    in.get(phase, frame, window, padding, own.rest, own.top, st.phi, st.t0, next_snapshot, next_window,
+           particles_start, discharge_from, own.history_bytes, fields_bytes);
+    if (phase != 0 && phase != 1) in.fail("phase " + std::to_string(phase) + " (0 or 1) in " + r.written_by());
+    st.phase = phase;
+    st.window = window;
+    st.next_window = next_window;
+    st.next_snapshot = next_snapshot;
+    st.particles_start = particles_start;
+    st.discharge_from = discharge_from;
+    st.fields_bytes = fields_bytes;
+    in.get(m.bands);
+    // the two VTK series, the gas one written even without gas, into the shared layout
+    io::SectionOut vtk;
+    vtk.put(static_cast<std::uint64_t>(frame), static_cast<std::uint64_t>(frame));
+    copy_series(in, &vtk);
+    copy_series(in, r.composition().find("; no gas") == std::string::npos ? &vtk : nullptr);
+    field.load(in);
+    in.finish();
+    io::SectionIn vin(r.path(), "app:rs_slot (its VTK series)", vtk.bytes().data(), vtk.bytes().size());
+    series(vin);
+    vin.finish();
+    state = st;
+    m.rs_slot = own;
+    optional_sections(r, "app:rs_slot", m, time);
+    sampling_from = 0;  // rs_slot's samples counted from step 0 then
+    m.notes.push_back("samples every 0.05 s counted from step 0, as the build that wrote it did");
+    return m;
+  }
+  /// rs_slot_ranks' layouts of format version 1 (bd29d5b to 80b1131).
+  template <class Series>
+  Migrated load_ranks_v1(const io::CheckpointReader& r, Series& series, double time) {
+    Migrated m;
+    m.driver = "rs_slot_ranks";
+    auto in = r.section("app:rs_slot_ranks");
+    std::int32_t phase = 0, window = 0;
+    State st;
+    std::uint64_t fields_bytes = 0;
+    in.get(phase, window, st.phi, st.t0, st.next_window, st.next_snapshot, m.ranks.samples, st.particles_start,
+           st.discharge_from, m.ranks.totals_bytes, fields_bytes);
+    if (phase != 0 && phase != 1) in.fail("phase " + std::to_string(phase) + " (0 or 1) in " + r.written_by());
+    st.phase = phase;
+    st.window = window;
+    st.fields_bytes = fields_bytes;
+    series(in);  // parallel::DomainOutput's layout, as the shared sections keep it
+    field.load(in);
+    in.finish();
+    state = st;
+    optional_sections(r, "app:rs_slot_ranks", m, time);
+    sampling_from.reset();  // rs_slot_ranks counted from the discharge's start then too
+    return m;
   }
 };
 

@@ -32,13 +32,18 @@
 // default, a layout that grew gets zero or derived values and says so), or, where none is
 // possible, a refusal that names the version that wrote the file and the version that reads it
 // and what to do; and tests/io/checkpoints/ gets a file written by the last build of the old
-// version, which the tests load (tests/io/test_checkpoint_versions.cpp). A program's own "app:"
-// sections outside burden are its own to version (read version() and writer() here, or put a
-// version in the section).
+// version, which the tests load (tests/io/test_checkpoint_versions.cpp, and for the example slot
+// drivers examples/test_slot_checkpoints.cpp and the CTests "example: rs_slot restarts the
+// checkpoint of <build>"). A program's own "app:" sections outside burden are its own to version
+// (read version() and writer() here, or put a version in the section).
 //   1  builds 8427580 to ff1962c (December 2026): no record of the build. The library's sections
-//      kept one layout through all of them.
-//   2  the header names the build that wrote the file. Every other byte is as in version 1: a
-//      version-1 file reads as version 2 without a build.
+//      kept one layout through all of them; the example slot drivers' sections changed under it
+//      (rs_slot five times, rs_slot_ranks twice, the heat studies once), told apart by the
+//      sections they have and migrated where they are read (examples/rs_slot_setup.hpp, SlotRun;
+//      checkpoint_options.hpp for "app:options").
+//   2  the header names the build that wrote the file; the slot drivers' optional
+//      "app:slot_run:sampling" (a migrated run's sampling origin). Every other byte is as in
+//      version 1: a version-1 file of the last layout reads as version 2 without a build.
 // From version 2 on every version begins as version 2 does (bytes 0-23, the header's CRC-32 after
 // the header, the header's composition and writer strings first), so that a reader can name the
 // build of a later file it cannot read.
