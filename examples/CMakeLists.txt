@@ -49,6 +49,12 @@ endif()
 # 2048 particles, and ctest runs two at once on two cores. Labels "example;slow": the release
 # test preset runs them, the asan preset (which excludes "long|slow") skips them.
 if(BURDEN_BUILD_TESTS)
+  # the slot drivers' checkpoints of every earlier layout, migrated (tests/io/checkpoints/)
+  find_package(Catch2 2 REQUIRED)  # its target is tests/'s, folder-scoped
+  burden_test(test_slot_checkpoints SOURCES test_slot_checkpoints.cpp)
+  target_link_libraries(test_slot_checkpoints PRIVATE CLI11::CLI11)
+  target_compile_definitions(test_slot_checkpoints PRIVATE
+    BURDEN_CHECKPOINT_FIXTURES="${PROJECT_SOURCE_DIR}/tests/io/checkpoints")
   add_executable(check_example_outputs check_example_outputs.cpp)
   target_link_libraries(check_example_outputs PRIVATE burden::burden burden_project_options)
   # burden_example_test(<example> ARGS <example args...> CHECKS <checker args...>)
@@ -149,6 +155,36 @@ if(BURDEN_BUILD_TESTS)
            COMMAND rs_slot --preset tiny --rolling-law spring --out ${CMAKE_CURRENT_BINARY_DIR}/example_tests/rs_slot_bad_law)
   set_tests_properties("example: rs_slot refuses an unknown rolling law" PROPERTIES LABELS "example" TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "parameter 'rolling-law' = 'spring' is not known; allowed: constant, epsd")
+  # checkpoints kept from older builds (tests/io/checkpoints/README.md), restarted by this build:
+  # the files those builds' uninterrupted runs wrote come out again (run_migration_test.cmake)
+  set(_fixtures ${PROJECT_SOURCE_DIR}/tests/io/checkpoints)
+  set(_tiny "--preset|tiny|--threads|1|--progress-seconds|100")
+  foreach(build ababfff 9517738 6038c78 1d323ed 80b1131 ff1962c)
+    set(_migrated ON)
+    if(build STREQUAL "ff1962c")  # the shared sections: read as they are
+      set(_migrated OFF)
+    endif()
+    set(_only "")
+    if(build STREQUAL "ababfff")  # before --snapshot-times: this build adds the 0.5 s snapshot to the .pvd
+      set(_only "history.csv|fields.csv|summary.csv")
+    endif()
+    add_test(NAME "example: rs_slot restarts the checkpoint of ${build}"
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rs_slot> -DFIXTURE=${_fixtures}/rs_slot_${build}
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_rs_slot_${build} -DNAME=rs_slot_out
+                     "-DARGS=${_tiny}" -DMIGRATED=${_migrated} "-DONLY=${_only}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
+    set_tests_properties("example: rs_slot restarts the checkpoint of ${build}" PROPERTIES LABELS "example;slow"
+                         TIMEOUT 300)
+  endforeach()
+  # rs_slot_ranks' of 80b1131 taken over by rs_slot: the files both write, to round-off
+  add_test(NAME "example: rs_slot takes over rs_slot_ranks' checkpoint of 80b1131"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rs_slot> -DFIXTURE=${_fixtures}/rs_slot_ranks_80b1131
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_ranks_80b1131_serial -DNAME=rs_slot_ranks_out
+                   "-DARGS=${_tiny}" -DMIGRATED=ON "-DCHECK=$<TARGET_FILE:check_example_outputs>|1e-9"
+                   "-DONLY=fields.csv|fields_at_*.csv|residence.csv|tracers.csv|tracer_map.csv"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
+  set_tests_properties("example: rs_slot takes over rs_slot_ranks' checkpoint of 80b1131" PROPERTIES
+                       LABELS "example;slow" TIMEOUT 300)
   # rs_slot_ranks on 2 ranks, then from its checkpoint again on 2 and on 1: the same to round-off, not
   # bit for bit (docs/scaling.md), but for the load imbalance (the balancer's turns follow the
   # list rebuilds, which a restart moves)
@@ -163,6 +199,20 @@ if(BURDEN_BUILD_TESTS)
     set_tests_properties("example: rs_slot_ranks tiny restart on 2 and 1 ranks" PROPERTIES LABELS "example;slow;mpi"
       TIMEOUT 300 PROCESSORS 2
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+    # rs_slot_ranks' checkpoints kept from older builds, restarted on 2 ranks (to round-off, as any
+    # restart on ranks)
+    foreach(build 03a452a 80b1131)
+      add_test(NAME "example: rs_slot_ranks restarts the checkpoint of ${build} on 2 ranks"
+               COMMAND ${CMAKE_COMMAND} "-DLAUNCH=${_launch}" -DEXE=$<TARGET_FILE:rs_slot_ranks>
+                       -DFIXTURE=${_fixtures}/rs_slot_ranks_${build}
+                       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_rs_slot_ranks_${build}
+                       -DNAME=rs_slot_ranks_out "-DARGS=${_tiny}" -DMIGRATED=ON
+                       "-DCHECK=$<TARGET_FILE:check_example_outputs>|1e-9|imbalance"
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
+      set_tests_properties("example: rs_slot_ranks restarts the checkpoint of ${build} on 2 ranks" PROPERTIES
+        LABELS "example;slow;mpi" TIMEOUT 300 PROCESSORS 2
+        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_MCA_mpi_yield_when_idle=1")
+    endforeach()
     # a run handed between the drivers: rs_slot's checkpoint taken over by rs_slot_ranks on 2 ranks,
     # and back; what both write must agree with the uninterrupted run (run_handover_test.cmake)
     set(_common "fields.csv|fields_at_*.csv|residence.csv|tracers.csv|tracer_map.csv")
