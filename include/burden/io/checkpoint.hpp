@@ -227,7 +227,8 @@ class SectionIn {
   template <class T>
   void expect(std::string_view what, const T& mine) {
     const T found = read<T>();
-    if (!(found == mine)) fail(std::string(what) + ": this solver has " + text(mine) + ", the checkpoint " + text(found));
+    if (!(found == mine))
+      fail(std::string(what) + ": this solver has " + text(mine) + ", the checkpoint " + text(found) + versions());
   }
   std::size_t left() const noexcept { return static_cast<std::size_t>(end_ - p_); }
   /// Every byte must have been read: a section longer than its reader expects is another layout.
