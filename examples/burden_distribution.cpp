@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
     apply_preset(o, {72.3, 24.1, 20.66}, 650.0, 5.0);
+    if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
+      std::cout << "burden_distribution: " << room << "\n";
     if (o.band_width <= 0) o.band_width = coal_volume_share(o) * o.width;
     const scenes::CentralBand band{1, o.band_width, -1};
     band.validate(o.width);

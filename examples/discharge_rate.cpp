@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
+    if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
+      std::cout << "discharge_rate: " << room << "\n";
     if (o.band_width <= 0) o.band_width = coal_volume_share(o) * o.width;
     std::filesystem::create_directories(o.out);
     const std::string header = settings_summary(o, "discharge_rate");

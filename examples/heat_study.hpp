@@ -249,6 +249,15 @@ inline double coal_volume_share(const Options& o) {
          (double(o.ore) * std::pow(o.ore_diameter, 3) + double(o.coal) * std::pow(o.coal_diameter, 3));
 }
 
+/// The room above the slot for the pour and the charging when --headroom is not given, m: the
+/// poured cloud (solid fraction 0.3) is about twice the settled bed's height, and the
+/// central-coal pour's stands 22 % higher (thesis preset: 8.49 m against 6.94 m, 2.6 bed
+/// heights): room for `cloud` = 2.8 bed heights (2.4 held 18,026 of the thesis's 18,500 spheres
+/// in a central band). Builds before d665ad3 gave 2.4 (the thesis preset 2.8 from 68c0f09).
+inline double default_headroom(const Options& o, double cloud = 2.8) {
+  return std::max(1.0, cloud * bed_height(o) + 0.5 - o.height);
+}
+
 inline scenes::SlotStudySettings study_settings(const Options& o) {
   scenes::SlotStudySettings ss;
   scenes::SlotGeometry& g = ss.geometry;
@@ -259,10 +268,7 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   g.screw_length = o.screw;
   g.opening_width = o.opening;
   g.trough_depth = o.trough;
-  // the poured cloud (solid fraction 0.3) is about twice the settled bed's height, and the
-  // central-coal pour's stands 22 % higher (thesis preset: 8.49 m against 6.94 m, 2.6 bed heights):
-  // room for 2.8 bed heights (2.4 held 18,026 of the thesis's 18,500 spheres in a central band)
-  g.headroom = o.headroom >= 0 ? o.headroom : std::max(1.0, 2.8 * bed_height(o) + 0.5 - o.height);
+  g.headroom = o.headroom >= 0 ? o.headroom : default_headroom(o);
   g.wall_material = 2;
   ss.species = {{o.ore, o.ore_diameter, 0}, {o.coal, o.coal_diameter, 1}};
   ss.dt = o.dt;
@@ -295,6 +301,33 @@ inline scenes::SlotStudySettings study_settings(const Options& o) {
   ss.heat.initial_temperature = o.start_temperature;
   ss.heat.ambient_temperature = o.start_temperature;
   return ss;
+}
+
+/// A restart without --headroom of a checkpoint whose bed was poured with the older default room
+/// (2.4 bed heights: builds before d665ad3, the thesis preset before 68c0f09; where 1 m was the
+/// larger, as for the tiny preset, nothing changed): sets o.headroom to that room, so the scene
+/// is built as the file's, and returns a note saying so; "" where there is nothing to keep. A
+/// box that neither default gives is left to the restart's scene check, which names it.
+inline std::string keep_checkpoint_headroom(Options& o) {
+  if (o.checkpoints.restart.empty() || o.headroom >= 0) return "";
+  const io::CheckpointReader r(o.checkpoints.restart);
+  std::string scene;  // the first study in the file: a settled bed's ("bed:<burden>.") or the case's
+  for (const auto& e : r.sections())
+    if (e.name.size() >= 5 && e.name.compare(e.name.size() - 5, 5, "scene") == 0) {
+      scene = e.name;
+      break;
+    }
+  if (scene.empty()) return "";
+  const io::PrefixedReader pr(r, scene.substr(0, scene.size() - 5));
+  const double top = Solver<HotSlot>::checkpoint_box(pr).hi.y;
+  if (top == study_settings(o).geometry.box().hi.y) return "";
+  Options older = o;
+  older.headroom = default_headroom(o, 2.4);
+  if (top != study_settings(older).geometry.box().hi.y) return "";
+  o.headroom = older.headroom;
+  return "the checkpoint (" + r.written_by() + ") poured its bed into 2.4 bed heights of room, as builds before " +
+         "d665ad3 did (the thesis preset: before 68c0f09): the restart keeps its " + io::format_number(o.headroom, 6) +
+         " m above the slot (this build's default: " + io::format_number(default_headroom(o), 6) + " m)";
 }
 
 /// Ore (0), coal (1), walls (2): the library's Table 5.1 presets (scenes::thesis_ore / coal, or
@@ -1121,7 +1154,7 @@ double pour_and_settle(StudyT& study, const Options& o, const std::string& progr
     auto in = from->section("app:bed:" + burden);
     in.get(settled);
     in.finish();
-    std::cout << program << ": restarted from " << from->path() << ": "
+    std::cout << program << ": restarted from " << from->path() << " (" << from->written_by() << "): "
               << (settled ? "the settled bed" : "settling, at t = " + io::format_number(solver.time(), 6) + " s") << "\n";
     if (settled) return std::numeric_limits<double>::quiet_NaN();
   } else {

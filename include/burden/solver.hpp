@@ -545,6 +545,19 @@ class Solver {
     if constexpr (has_heat) thermal_.save(w.section("heat"));
   }
 
+  /// The box of the scene a checkpoint holds (its "scene" section, through `r`: an
+  /// io::CheckpointReader or PrefixedReader), before any solver is built: a program whose box
+  /// follows from defaults that changed between builds can build the file's
+  /// (examples/heat_study.hpp, keep_checkpoint_headroom).
+  template <class R>
+  static Box checkpoint_box(const R& r) {
+    auto sc = r.section("scene");
+    double dt = 0;
+    Box b;
+    sc.get(dt, b.lo, b.hi, b.periodic);
+    return b;
+  }
+
   /// Read the state from `r` (an io::CheckpointReader) into this solver, which must be built as
   /// the checkpointed one was (materials, walls, settings, mesh). Throws CheckpointError naming
   /// the section on any mismatch; the state changes only once every section has been read.
