@@ -49,11 +49,15 @@ endif()
 # 2048 particles, and ctest runs two at once on two cores. Labels "example;slow": the release
 # test preset runs them, the asan preset (which excludes "long|slow") skips them.
 if(BURDEN_BUILD_TESTS)
-  # the slot drivers' checkpoints of every earlier layout, migrated (tests/io/checkpoints/)
+  # the drivers' checkpoints of every earlier layout, migrated (tests/io/checkpoints/)
   find_package(Catch2 2 REQUIRED)  # its target is tests/'s, folder-scoped
   burden_test(test_slot_checkpoints SOURCES test_slot_checkpoints.cpp)
   target_link_libraries(test_slot_checkpoints PRIVATE CLI11::CLI11)
   target_compile_definitions(test_slot_checkpoints PRIVATE
+    BURDEN_CHECKPOINT_FIXTURES="${PROJECT_SOURCE_DIR}/tests/io/checkpoints")
+  burden_test(test_heat_checkpoints SOURCES test_heat_checkpoints.cpp)
+  target_link_libraries(test_heat_checkpoints PRIVATE CLI11::CLI11)
+  target_compile_definitions(test_heat_checkpoints PRIVATE
     BURDEN_CHECKPOINT_FIXTURES="${PROJECT_SOURCE_DIR}/tests/io/checkpoints")
   add_executable(check_example_outputs check_example_outputs.cpp)
   target_link_libraries(check_example_outputs PRIVATE burden::burden burden_project_options)
@@ -176,6 +180,14 @@ if(BURDEN_BUILD_TESTS)
     set_tests_properties("example: rs_slot restarts the checkpoint of ${build}" PROPERTIES LABELS "example;slow"
                          TIMEOUT 300)
   endforeach()
+  # discharge_rate's of 9517738 (before the options record), taken while the bed settled
+  add_test(NAME "example: discharge_rate restarts the checkpoint of 9517738"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:discharge_rate> -DFIXTURE=${_fixtures}/discharge_rate_9517738
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_discharge_rate_9517738
+                   -DNAME=discharge_rate_out "-DARGS=${_tiny}|--rates|4.518" -DMIGRATED=OFF
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
+  set_tests_properties("example: discharge_rate restarts the checkpoint of 9517738" PROPERTIES
+                       LABELS "example;slow" TIMEOUT 300)
   # rs_slot_ranks' of 80b1131 taken over by rs_slot: the files both write, to round-off
   add_test(NAME "example: rs_slot takes over rs_slot_ranks' checkpoint of 80b1131"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rs_slot> -DFIXTURE=${_fixtures}/rs_slot_ranks_80b1131
