@@ -118,10 +118,11 @@ int run(const Options& o) {
     if (migrated) run.start_missing(*migrated, solver.particles(), solver.time());
     std::cout << "rs_slot: restarted from " << o.checkpoints.restart << " at step " << solver.step_count() << ", t = "
               << solver.time() << " s (" << (rs.phase == 0 ? "settling" : "discharging") << "; " << written_by << ")\n";
-    if (migrated) {
+    if (migrated)
       std::cout << "rs_slot: the checkpoint has " << migrated->driver << "'s layout of format version 1, migrated:\n";
-      for (const std::string& note : migrated->notes) std::cout << "  " << note << "\n";
-    }
+    else if (!run.notes.empty())
+      std::cout << "rs_slot: the checkpoint of an older build lacks what this one keeps:\n";
+    for (const std::string& note : run.notes) std::cout << "  " << note << "\n";
     if (handed_over)
       std::cout << "rs_slot: the checkpoint is rs_slot_ranks': the study, the averaging windows, fields.csv, "
                    "tracers.csv, the residence times and the VTK series go on; history.csv begins at this time, and "

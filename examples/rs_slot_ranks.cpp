@@ -95,16 +95,17 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
         }
       }
     });
-    if (migrated) {
-      if (migrated->enter_residence || migrated->mark_tracers) {
-        const auto all = study.domain().gather_store();  // collective
-        if (root) run.start_missing(*migrated, all, study.domain().local().time());
-      }
-      if (root) {
+    if (migrated && (migrated->enter_residence || migrated->mark_tracers)) {
+      const auto all = study.domain().gather_store();  // collective
+      if (root) run.start_missing(*migrated, all, study.domain().local().time());
+    }
+    if (root) {
+      if (migrated)
         std::cout << "rs_slot_ranks: the checkpoint (" << written_by << ") has " << migrated->driver
                   << "'s layout of format version 1, migrated:\n";
-        for (const std::string& note : migrated->notes) std::cout << "  " << note << "\n";
-      }
+      else if (!run.notes.empty())
+        std::cout << "rs_slot_ranks: the checkpoint (" << written_by << ") of an older build lacks what this one keeps:\n";
+      for (const std::string& note : run.notes) std::cout << "  " << note << "\n";
     }
   }
   auto& dom = study.domain();

@@ -189,12 +189,39 @@ class ChosenTimes {
     out.put(times_, written_);
     for (const auto& f : fields_) f.save(out);
   }
+  /// `td`: the checkpoint's time of discharge, s. Builds before 395adaa dropped the times past
+  /// their --discharge-time: a time the file lacks is begun afresh, or skipped where its window
+  /// began before td (it cannot be made); returns a note saying which, "" for none.
   template <class In>
-  void load(In& in) {
+  std::string load(In& in, double td) {
     std::vector<double> times;
-    in.get(times, written_);
-    if (times != times_) in.fail("the checkpoint's --snapshot-times differ from these options");
-    for (auto& f : fields_) f.load(in);
+    std::vector<std::uint8_t> written;
+    in.get(times, written);
+    if (written.size() != times.size()) in.fail("the --snapshot-times and their flags differ in number");
+    std::vector<int> at(times.size(), -1);  // this run's index of each of the file's times
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      const auto it = std::find(times_.begin(), times_.end(), times[k]);
+      if (it == times_.end())
+        in.fail("the checkpoint's --snapshot-times hold " + io::format_number(times[k], 6) + " s, these options not");
+      at[k] = static_cast<int>(it - times_.begin());
+    }
+    std::vector<std::uint8_t> seen(times_.size(), 0);
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      fields_[at[k]].load(in);
+      written_[at[k]] = written[k];
+      seen[at[k]] = 1;
+    }
+    std::string begun, skipped;
+    for (std::size_t k = 0; k < times_.size(); ++k) {
+      if (seen[k]) continue;
+      std::string& list = window_start(k) < td ? skipped : begun;
+      list += (list.empty() ? "" : ", ") + io::format_number(times_[k], 6) + " s";
+      if (window_start(k) < td) written_[k] = 1;
+    }
+    if (begun.empty() && skipped.empty()) return "";
+    return "--snapshot-times the checkpoint lacks (a build that dropped those past its --discharge-time): " +
+           (begun.empty() ? std::string() : "begun afresh " + begun) + (!begun.empty() && !skipped.empty() ? "; " : "") +
+           (skipped.empty() ? std::string() : "skipped, their windows open at its time, " + skipped);
   }
 
  private:
@@ -219,14 +246,13 @@ struct RanksOwn {
 
 /// What a checkpoint of format version 1 from before the shared sections (builds c4cf8e3 to
 /// 80b1131, each driver its own layout) held of the driver that wrote it, migrated by
-/// SlotRun::load; and what the migration had to make up, said in `notes`.
+/// SlotRun::load (which says in SlotRun::notes what it had to make up).
 struct Migrated {
   std::string driver;  ///< the writer: "rs_slot" or "rs_slot_ranks"
   RsSlotOwn rs_slot;   ///< rs_slot's
   std::vector<std::pair<std::uint64_t, int>> bands;
   RanksOwn ranks;      ///< rs_slot_ranks'
   bool enter_residence = false, mark_tracers = false;  ///< SlotRun::start_missing's work
-  std::vector<std::string> notes;
 };
 
 /// What both slot drivers (rs_slot, rs_slot_ranks) keep of a run beyond the study, in checkpoint
@@ -273,6 +299,8 @@ struct SlotRun {
   analysis::Tracers& tracers;
   /// The step the discharge's 0.05 s samples count from: empty, the discharge's start.
   std::optional<std::uint64_t> sampling_from{};
+  /// What load() made up for a file of an older build, for the driver to print.
+  std::vector<std::string> notes{};
 
   /// Whether step `step` of the discharge is a sample step (every `every` steps).
   bool sample_due(std::uint64_t step, std::uint64_t every) const { return steps_since_origin(step) % every == 0; }
@@ -299,6 +327,7 @@ struct SlotRun {
   /// Throws ParameterError("restart") for a file with neither.
   template <class Series>
   std::optional<Migrated> load(const io::CheckpointReader& r, Series&& series, double time) {
+    notes.clear();
     if (!r.has("app:slot_run")) {
       if (r.has("app:rs_slot")) return load_rs_slot_v1(r, series, time);
       if (r.has("app:rs_slot_ranks")) return load_ranks_v1(r, series, time);
@@ -318,7 +347,7 @@ struct SlotRun {
     rt.finish();
     if (!chosen.empty()) {
       auto ct = r.section("app:slot_run:times");
-      chosen.load(ct);
+      if (std::string n = chosen.load(ct, discharge_time(time)); !n.empty()) notes.push_back(std::move(n));
       ct.finish();
     }
     auto ts = r.section("app:slot_run:tracers");
@@ -356,6 +385,8 @@ struct SlotRun {
       if (out) out->put(t, file, part);
     }
   }
+  /// Seconds of discharge at study time `time` (0 while settling).
+  double discharge_time(double time) const { return state.phase == 1 ? time - state.t0 : 0.0; }
   /// The sections a version-1 layout may lack, as the build of that layout did without them.
   void optional_sections(const io::CheckpointReader& r, const std::string& prefix, Migrated& m, double time) {
     if (r.has(prefix + ":residence")) {
@@ -364,24 +395,27 @@ struct SlotRun {
       rt.finish();
     } else if (state.phase == 1) {
       m.enter_residence = true;
-      m.notes.push_back("no residence times (a build before bec4a04): they count from its time, its bed as the "
+      notes.push_back("no residence times (a build before bec4a04): they count from its time, its bed as the "
                         "initial fill");
     }
     if (r.has(prefix + ":times")) {
       if (!chosen.empty()) {
         auto ct = r.section(prefix + ":times");
-        chosen.load(ct);
+        if (std::string n = chosen.load(ct, discharge_time(time)); !n.empty()) notes.push_back(std::move(n));
         ct.finish();
       }
-    } else if (!chosen.empty() && state.phase == 1) {  // a build before --snapshot-times
+    } else if (!chosen.empty() && state.phase == 1) {
+      // a build before --snapshot-times, or before 395adaa, which dropped the times past its
+      // --discharge-time (this build keeps them for a run extended later)
       std::string skipped;
-      const double td = time - state.t0;
+      const double td = discharge_time(time);
       for (std::size_t k = 0; k < chosen.size(); ++k)
         if (chosen.window_start(k) < td) {
           chosen.written(k);
           skipped += (skipped.empty() ? "" : ", ") + io::format_number(chosen.time(k), 6) + " s";
         }
-      m.notes.push_back("no --snapshot-times windows (a build before 93d84e6): those open at its time (" +
+      notes.push_back("no --snapshot-times windows (a build before 93d84e6, or one that dropped the times past its "
+                        "--discharge-time): those open at its time (" +
                         io::format_number(td, 6) + " s of discharge) cannot be made and are skipped" +
                         (skipped.empty() ? std::string(" (none)") : ": " + skipped));
     }
@@ -392,7 +426,7 @@ struct SlotRun {
       ts.finish();
     } else if (state.phase == 1) {
       m.mark_tracers = true;
-      m.notes.push_back("no tracers (a build before 03a452a): its bed is marked at its time, tracers.csv begins "
+      notes.push_back("no tracers (a build before 03a452a): its bed is marked at its time, tracers.csv begins "
                         "there");
     }
   }
@@ -433,7 +467,7 @@ struct SlotRun {
     m.rs_slot = own;
     optional_sections(r, "app:rs_slot", m, time);
     sampling_from = 0;  // rs_slot's samples counted from step 0 then
-    m.notes.push_back("samples every 0.05 s counted from step 0, as the build that wrote it did");
+    notes.push_back("samples every 0.05 s counted from step 0, as the build that wrote it did");
     return m;
   }
   /// rs_slot_ranks' layouts of format version 1 (bd29d5b to 80b1131).

@@ -73,7 +73,7 @@ struct Loaded {
     if (migrated) run.start_missing(*migrated, study.solver().particles(), study.solver().time());
   }
   bool has_note(const std::string& part) const {
-    for (const auto& n : migrated->notes)
+    for (const auto& n : run.notes)
       if (n.find(part) != std::string::npos) return true;
     return false;
   }
@@ -329,4 +329,42 @@ TEST_CASE("slot checkpoints: a file with no slot driver's sections is refused, n
                              Catch::Contains("(format version 2 by burden ") &&
                              Catch::Contains("this build (format version 2 by burden "));
   }
+}
+
+TEST_CASE("slot checkpoints: --snapshot-times a file lacks are begun afresh or skipped", "[examples][checkpoint]") {
+  // builds before 395adaa dropped the times past their --discharge-time (a run of 0.3 s kept
+  // 0.2 s of 0.2 and 0.5); this build keeps them all, so such a file holds fewer
+  const auto dir = std::filesystem::temp_directory_path() / "burden_slot_checkpoints_times";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  Loaded m(fixtures + "/rs_slot_ff1962c/checkpoint.bin", "times_from");
+  auto with_times = [&](std::vector<double> times, const std::string& name) {
+    ChosenTimes only(std::move(times), m.o.average_window, m.field);
+    only.sample(0.1, m.study.solver().particles(), m.o.dt);
+    SlotRun r{m.run.state, m.field, only, m.residence, m.tracers};
+    const std::string path = (dir / name).string();
+    io::save_checkpoint(path, m.study, [&](io::CheckpointWriter& w) {
+      r.save(w, [&](auto& s) {
+        s.put(m.frames, m.frames);
+        m.series.save(s);
+        m.gas_series.save(s);
+      });
+    });
+    return path;
+  };
+  {
+    const Loaded a(with_times({0.2}, "without_0.5.ckpt"), "times_a");
+    CHECK(a.run.notes.size() == 1);
+    CHECK(a.has_note("begun afresh 0.5 s"));
+    CHECK(a.chosen.field(0).samples() == 1);  // 0.2 s: the file's window
+    CHECK(a.chosen.field(1).samples() == 0);  // 0.5 s: its window [0.25, 0.5] s is all to come
+    CHECK(a.chosen.due(0.5, m.o.dt) == std::optional<std::size_t>(0));
+  }
+  {
+    const Loaded b(with_times({0.5}, "without_0.2.ckpt"), "times_b");
+    CHECK(b.has_note("skipped, their windows open at its time, 0.2 s"));
+    CHECK(b.chosen.due(0.5, m.o.dt) == std::optional<std::size_t>(1));  // 0.2 s written off
+  }
+  CHECK_THROWS_WITH(Loaded(with_times({0.2, 0.3}, "with_0.3.ckpt"), "times_c"),
+                    Catch::Contains("--snapshot-times hold 0.3 s, these options not"));
 }
