@@ -280,7 +280,9 @@ struct Migrated {
 /// A section the older layout lacked gets what the build of that layout did without it: the
 /// residence times count from the checkpoint's time with its bed as the initial fill, the
 /// tracers mark its bed at its time (tracers.csv begins there), and a --snapshot-times window
-/// that began before the checkpoint cannot be made and is skipped. rs_slot's own samples counted
+/// that began before the checkpoint cannot be made and is skipped (so is one of the times that
+/// builds before 395adaa dropped past their --discharge-time; one still to come begins afresh:
+/// ChosenTimes::load). What was made up is said in `notes`. rs_slot's own samples counted
 /// from step 0, not from the discharge's start: a migrated run keeps that count
 /// ("app:slot_run:sampling"), so it goes on writing what the build that wrote it would have.
 struct SlotRun {

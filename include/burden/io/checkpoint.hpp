@@ -40,7 +40,9 @@
 //      kept one layout through all of them; the example slot drivers' sections changed under it
 //      (rs_slot five times, rs_slot_ranks twice, the heat studies once), told apart by the
 //      sections they have and migrated where they are read (examples/rs_slot_setup.hpp, SlotRun;
-//      checkpoint_options.hpp for "app:options").
+//      checkpoint_options.hpp for "app:options"); so are two defaults that changed what a file
+//      holds (the --snapshot-times kept past the discharge, the heat studies' room: SlotRun,
+//      heat_study.hpp's keep_checkpoint_headroom).
 //   2  the header names the build that wrote the file; the slot drivers' optional
 //      "app:slot_run:sampling" (a migrated run's sampling origin). Every other byte is as in
 //      version 1: a version-1 file of the last layout reads as version 2 without a build.
