@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   try {
     const auto wall0 = std::chrono::steady_clock::now();
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
+    if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
+      std::cout << "discharge_rate: " << room << "\n";
     if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured
       Study check(study_settings(o), materials(o));
       print_settings(std::cout, app, o, "discharge_rate");
