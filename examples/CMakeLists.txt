@@ -181,7 +181,11 @@ if(BURDEN_BUILD_TESTS)
   set_tests_properties("example: rs_slot refuses an unknown rolling law" PROPERTIES LABELS "example" TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "parameter 'rolling-law' = 'spring' is not known; allowed: constant, epsd")
   # checkpoints kept from older builds (tests/io/checkpoints/README.md), restarted by this build:
-  # the files those builds' uninterrupted runs wrote come out again (run_migration_test.cmake)
+  # the files those builds' uninterrupted runs wrote come out again (run_migration_test.cmake), to
+  # round-off: since the vector force loop (issue 21) each particle's contacts are summed in
+  # another order than those builds summed them (the last digits differ; rs_slot's of ff1962c
+  # agrees to 1e-12 of each column's largest value)
+  set(_close "-DCHECK=$<TARGET_FILE:check_example_outputs>|1e-9")
   set(_fixtures ${PROJECT_SOURCE_DIR}/tests/io/checkpoints)
   set(_tiny "--preset|tiny|--threads|1|--progress-seconds|100")
   foreach(build ababfff 9517738 6038c78 1d323ed 80b1131 ff1962c)
@@ -196,16 +200,21 @@ if(BURDEN_BUILD_TESTS)
     add_test(NAME "example: rs_slot restarts the checkpoint of ${build}"
              COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rs_slot> -DFIXTURE=${_fixtures}/rs_slot_${build}
                      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_rs_slot_${build} -DNAME=rs_slot_out
-                     "-DARGS=${_tiny}" -DMIGRATED=${_migrated} "-DONLY=${_only}"
+                     "-DARGS=${_tiny}" -DMIGRATED=${_migrated} "-DONLY=${_only}" "${_close}"
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
     set_tests_properties("example: rs_slot restarts the checkpoint of ${build}" PROPERTIES LABELS "example;slow"
                          TIMEOUT 300)
   endforeach()
-  # discharge_rate's of 9517738 (before the options record), taken while the bed settled
+  # discharge_rate's of 9517738 (before the options record), taken while the bed settled: the
+  # settling and the hot discharge after it amplify the round-off of the other sum order to 2e-5 of
+  # a column's largest value by the run's end (curves.csv), so 1e-4; a state lost in the
+  # migration differs by far more. gas_outlet_T_K is left out: at the gas's first step it is the
+  # enthalpy over a round-off-sized outflow (298.13 K in that build, 0 where the flow comes out <= 0)
   add_test(NAME "example: discharge_rate restarts the checkpoint of 9517738"
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:discharge_rate> -DFIXTURE=${_fixtures}/discharge_rate_9517738
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/migration_discharge_rate_9517738
                    -DNAME=discharge_rate_out "-DARGS=${_tiny}|--rates|4.518" -DMIGRATED=OFF
+                   "-DCHECK=$<TARGET_FILE:check_example_outputs>|1e-4|gas_outlet_T_K"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_migration_test.cmake)
   set_tests_properties("example: discharge_rate restarts the checkpoint of 9517738" PROPERTIES
                        LABELS "example;slow" TIMEOUT 300)

@@ -44,7 +44,8 @@ TEST_CASE("heat checkpoints: discharge_rate's file of 9517738 loads and settles 
   Options o = preset("tiny");
   o.checkpoints.restart = path;
   CHECK(keep_checkpoint_headroom(o).empty());  // tiny: 1 m of room in both builds
-  CHECK(o.headroom < 0);
+  CHECK_FALSE(o.given.headroom);
+  CHECK(o.headroom == default_headroom(o));
   const io::CheckpointReader r(path);
   CHECK(r.version() == 1);
   CHECK(r.composition() == Study::checkpoint_composition() + "; discharge_rate");
@@ -111,13 +112,14 @@ TEST_CASE("heat checkpoints: a bed poured into the older default room restarts i
   SECTION("a room given on the command line, or a box of neither default, is left alone") {
     Options o = preset("quick");
     o.checkpoints.restart = path;
-    o.headroom = 3.0;
+    o.given.headroom = o.headroom = 3.0;  // --headroom 3, as apply_preset resolves it
     CHECK(keep_checkpoint_headroom(o).empty());
     CHECK(o.headroom == 3.0);
     Options other = preset("quick");
     other.width = 1.3;  // another box: the scene check names what differs
     other.checkpoints.restart = path;
+    const double room = other.headroom;
     CHECK(keep_checkpoint_headroom(other).empty());
-    CHECK(other.headroom < 0);
+    CHECK(other.headroom == room);
   }
 }

@@ -36,6 +36,7 @@
 #include "boundary/walls.hpp"
 #include "contact/batch.hpp"
 #include "contact/law.hpp"
+#include "core/eigen_threads.hpp"
 #include "core/error.hpp"
 #include "core/material.hpp"
 #include "core/timestep.hpp"
@@ -688,6 +689,7 @@ class Solver {
                            ranks);
       }
     };
+    const EigenThreads eigen_threads(threads_used());  // the gas solve's Krylov products too
     try {
       if (ranks_) exchange(ranks_);
       else exchange(fluid::SerialRanks{});

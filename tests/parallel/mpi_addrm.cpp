@@ -146,7 +146,10 @@ void compare(const char* name, MakeDom&& make_dom, MakeRef&& make_ref, const Scr
   check(t.particles == static_cast<std::int64_t>(p.size()), s + ": particle count", rank);
   check(rel(t.mass, mass) < 1e-14, s + ": mass", rank);
   check(std::abs(t.contacts - contacts) <= std::max<std::int64_t>(1, contacts / 200), s + ": contact count", rank);
-  check(norm(t.momentum - P) <= 1e-9 * std::max(1.0, norm(P)), s + ": momentum", rank);
+  // the ranks sum each particle's contacts in another order than the serial run: round-off that
+  // 4,000 steps of a dense flow amplify. With gas, |dP| read 7.9e-10 kg m/s before the vector
+  // force loop (sums then by owner, interleaved) and 1.3e-9 after (own pairs, then the partner's)
+  check(norm(t.momentum - P) <= 1e-8 * std::max(1.0, norm(P)), s + ": momentum", rank);
   check(rel(t.kinetic_energy, ref->kinetic_energy()) < 1e-7, s + ": kinetic energy", rank);
   check(dx < tol_x, s + ": positions (max |dx| " + std::to_string(dx) + " m)", rank);
   check(gas_ok, s + ": gas replicas agree", rank);

@@ -223,7 +223,9 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
     if constexpr (Model::heat::template has<heat::WallConduction>)
       if (!still) check(rr.wall > 0, n + ": the floor conducts", rank);
     check(dT_rel < tol_T, n + ": temperatures (max rel " + std::to_string(dT_rel) + ")", rank);
-    check(rel(e1, re1) < 1e-12, n + ": thermal energy vs serial", rank);
+    // round-off of the ranks' other order of sums, amplified through the positions (radiation):
+    // 2.1e-13 before the vector force loop, 2.4e-12 after (max |dx| 1.4e-11 and 3.2e-11 m)
+    check(rel(e1, re1) < 1e-11, n + ": thermal energy vs serial", rank);
     for (const auto& h : her) check(near(h[0], h[1], rr.total()), n + ": HER by mechanism vs serial", rank);
     for (const auto& h : tot) check(near(h[0], h[1], rt.total()), n + ": booked heat by mechanism vs serial", rank);
     check(dx < 1e-9, n + ": positions (max |dx| " + std::to_string(dx) + " m)", rank);

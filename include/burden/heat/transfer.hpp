@@ -37,6 +37,7 @@
 #include <Eigen/SparseCore>
 
 #include "../boundary/box.hpp"
+#include "../core/eigen_threads.hpp"
 #include "../core/error.hpp"
 #include "../core/material.hpp"
 #include "../core/particles.hpp"
@@ -362,14 +363,6 @@ class Engine {
   void clear_bad() noexcept { bad_ = -1; }
 
  private:
-  /// Eigen's thread count for a scope (a process-wide setting in Eigen), put back at its end.
-  struct EigenThreads {
-    int before = Eigen::nbThreads();
-    explicit EigenThreads(int n) { if (n > 0) Eigen::setNbThreads(n); }
-    ~EigenThreads() { Eigen::setNbThreads(before); }
-    EigenThreads(const EigenThreads&) = delete;
-    EigenThreads& operator=(const EigenThreads&) = delete;
-  };
   struct Pair {
     std::size_t i, j;
     double g_static, g_coll, g_pfp;
