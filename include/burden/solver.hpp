@@ -993,7 +993,7 @@ class Solver {
     return true;
   }
 
-  // ---- the contact forces: two passes (docs/design.md, "The force loop") ----
+  // ---- the contact forces: two passes (docs/design.md, "Data layout and the step") ----
   // 1. over the listed pairs, a batch of lanes::width<R> at a time (contiguous k, any owners):
   //    geometry and law per lane, each pair's force and its torques on i and j into pair_out_,
   //    the histories updated; 2. per particle, its pairs' forces summed in one fixed order (its own
