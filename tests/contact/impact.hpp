@@ -130,6 +130,21 @@ inline Settings quiet_settings(double dt) {
   return s;
 }
 
+/// A compressed cluster's settings: n^3 spheres of radius 10 mm on a lattice of 0.98 diameters in
+/// a fully periodic box, overlaps up to 15 % of a radius allowed.
+inline Settings cluster_settings(int n, int threads) {
+  const double spacing = 2 * 0.01 * 0.98;
+  Settings s = quiet_settings(2e-6);
+  s.box.lo = {0, 0, 0};
+  s.box.hi = {n * spacing, n * spacing, n * spacing};
+  s.box.periodic = {true, true, true};
+  s.design_impact_speed = 2.0;
+  s.sort_every = 5;
+  s.threads = threads;
+  s.max_initial_overlap = 0.15;  // a compressed cluster: overlaps up to 10 % of R
+  return s;
+}
+
 inline Walls floor_wall(std::uint32_t material = 0) {
   Walls w;
   w.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, material});

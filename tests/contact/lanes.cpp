@@ -134,7 +134,7 @@ Worst compare(const Law& law, const MaterialPair& m, std::size_t n, std::uint64_
       const std::size_t k = k0 + l;
       const contact::NormalForce nf = law.normal(pair.n, g[k]);
       const double f_scale = std::max(nf.elastic + std::abs(nf.total), 1e-300);
-      auto lane3 = [l](const BasicVec3<Lane>& v) { return Vec3{v.x[l], v.y[l], v.z[l]}; };
+      auto lane3 = [l](const BasicVec3<Lane>& v) { return Vec3{lanes::lane(v.x, l), lanes::lane(v.y, l), lanes::lane(v.z, l)}; };
       w.force = std::max({w.force, rel(lane3(rl.force), r1[k].force, f_scale),
                           rel(lane3(rl.tangential), r1[k].tangential, f_scale)});
       w.torque = std::max(w.torque, rel(lane3(rl.torque), r1[k].torque, f_scale * g[k].r_eff));
@@ -266,7 +266,7 @@ TEST_CASE("a history's lanes round-trip, and lanes of opened contacts come back 
 
 namespace {
 
-/// A dense, sheared, polydisperse cluster of 8^3 spheres in a periodic box (as the momentum
+/// A dense, sheared, polydisperse cluster of 14^3 spheres in a periodic box (as the momentum
 /// test's), with `materials` materials assigned at random so that batches mix material pairs.
 template <class Law>
 Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials) {
@@ -278,15 +278,8 @@ Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials)
   }
   const int n = 14;
   const double R0 = 0.01, spacing = 2 * R0 * 0.98;
-  Settings s = burden_test::quiet_settings(2e-6);
-  s.box.lo = {0, 0, 0};
-  s.box.hi = {n * spacing, n * spacing, n * spacing};
-  s.box.periodic = {true, true, true};
-  s.design_impact_speed = 2.0;
-  s.sort_every = 5;
-  s.threads = threads;
+  Settings s = burden_test::cluster_settings(n, threads);
   s.simd = simd;
-  s.max_initial_overlap = 0.15;
   Solver<burden_test::ModelOf<Law>> sol(mt, Walls{}, s);
   Random rng(11);
   for (int i = 0; i < n; ++i)

@@ -15,14 +15,7 @@ void check_cluster(int n, int threads, int steps) {
   MaterialTable mt;
   mt.add(mat);
   const double R0 = 0.01, spacing = 2 * R0 * 0.98;
-  Settings s = quiet_settings(2e-6);
-  s.box.lo = {0, 0, 0};
-  s.box.hi = {n * spacing, n * spacing, n * spacing};
-  s.box.periodic = {true, true, true};
-  s.design_impact_speed = 2.0;
-  s.sort_every = 5;
-  s.threads = threads;
-  s.max_initial_overlap = 0.15;  // a compressed cluster: overlaps up to 10 % of R
+  const Settings s = cluster_settings(n, threads);
   Solver<ModelOf<contact::ThesisLaw>> sol(mt, Walls{}, s);
   Random rng(7);
   for (int i = 0; i < n; ++i)

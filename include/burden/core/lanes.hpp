@@ -133,14 +133,6 @@ BURDEN_INLINE R generate(F&& f) noexcept {
 #endif
 }
 
-/// Loads width<R> contiguous doubles from p (no alignment assumed).
-template <class R>
-BURDEN_INLINE R load(const double* p) noexcept {
-  if constexpr (std::is_same_v<R, double>) return *p;
-#if BURDEN_SIMD
-  else return R(p, stdx::element_aligned);
-#endif
-}
 /// Stores width<R> contiguous doubles to p (no alignment assumed).
 template <class R>
 BURDEN_INLINE void store(const R& a, double* p) noexcept {
