@@ -22,23 +22,23 @@
 //   extra_ns_per_particle_step their difference: the cost of heat per particle and DEM step
 //   extra_ns_per_update        the same per particle and thermal update (x interval; not for FieldsOnly)
 //   overhead                   heat / DEM - 1
-//   cpu_*                      the same in process CPU time: robust to a loaded machine with
-//                              eigen_threads 1; with 0 it counts libgomp's spinning threads too
+//   cpu_*                      the same in process CPU time: robust to a loaded machine on one
+//                              thread; on two it counts libgomp's spinning threads too
+//   upd_*                      the thermal update's parts (heat::Engine::profile), ns per particle
+//                              and update: sources (capacities, gas heat), contact (contact terms over
+//                              the DEM's list), near_build (the near list's rebuilds), near (near and
+//                              environment terms), solve (the conjugate gradient), book (flows by
+//                              mechanism); cg_iterations those of the last update
 //   floor_ratio                as bench_slot_bed: the step against the memory-bandwidth floor of
 //                              its DEM data (particle state incl. the thermal fields, pair list)
-// Threads: the solvers run on 1 (Settings::threads). The thermal update's conjugate gradient
-// multiplies by its matrix through Eigen, which parallelises that product over all OpenMP threads
-// whatever Settings::threads says (Eigen::nbThreads(); more than 20,000 non-zeros): the second
-// argument sets Eigen::setNbThreads, 1 for the serial cost, 0 for Eigen's default (All only; on a
-// loaded machine its idle threads spin in libgomp, on CPU time).
+// Threads: the second argument is Settings::threads for the heat solver and for the DEM-only one
+// it alternates with (All on 2 as well: the threaded update against the threaded DEM step).
 // SlotHeat/FieldsOnly is Transfer<StaticConduction> with an interval of 1e9 steps (no update
 // runs): the cost of carrying the temperature fields through the DEM step alone.
 // SlotHeat/DemOnly times the DEM solver alone (no alternation): the plain baseline.
 //
 //   bench_slot_heat [--benchmark_min_time=0.3] ; BURDEN_BENCH_PARTICLES=5000 for a smaller bed
 #include <benchmark/benchmark.h>
-
-#include <Eigen/Core>
 
 #include <algorithm>
 #include <chrono>
@@ -93,22 +93,22 @@ MaterialTable materials() {
   return t;
 }
 
-Settings settings(int interval) {
+Settings settings(int interval, int threads = 1) {
   const auto s = spec();
   Settings set;
   set.box = bench::geometry(s).box();
   set.dt = s.dt;
   set.max_initial_overlap = 0.5;  // a settled bed under load
-  set.threads = 1;                // the thermal update is serial
+  set.threads = threads;
   set.heat.interval = interval;
   return set;
 }
 
 /// The bed in a new solver, 1300 K at its bottom to 300 K at its top, warmed up.
 template <class Model>
-std::unique_ptr<Solver<Model>> make_solver(int interval, int warmup) {
+std::unique_ptr<Solver<Model>> make_solver(int interval, int warmup, int threads = 1) {
   const bench::Bed& b = bed();
-  auto solver = std::make_unique<Solver<Model>>(materials(), bench::geometry(spec()).walls(), settings(interval));
+  auto solver = std::make_unique<Solver<Model>>(materials(), bench::geometry(spec()).walls(), settings(interval, threads));
   double lo = INFINITY, hi = -INFINITY;
   for (const Vec3& x : b.x) {
     lo = std::min(lo, x.y);
@@ -123,10 +123,12 @@ std::unique_ptr<Solver<Model>> make_solver(int interval, int warmup) {
   return solver;
 }
 
-/// The DEM-only solver every heat benchmark alternates with.
-Solver<Thesis>& dem() {
-  static const std::unique_ptr<Solver<Thesis>> s = make_solver<Thesis>(1, warmup_dem);
-  return *s;
+/// The DEM-only solver every heat benchmark alternates with, on 1 or 2 threads.
+Solver<Thesis>& dem(int threads = 1) {
+  static const std::unique_ptr<Solver<Thesis>> one = make_solver<Thesis>(1, warmup_dem, 1);
+  if (threads == 1) return *one;
+  static const std::unique_ptr<Solver<Thesis>> two = make_solver<Thesis>(1, warmup_dem, 2);
+  return *two;
 }
 
 /// Streaming bandwidth (triad a = b + s c over 3 x 32 MiB, best of 7), bytes/s; as bench_slot_bed.
@@ -201,9 +203,11 @@ BENCHMARK(BM_SlotHeat_DemOnly)->Name("SlotHeat/DemOnly")->Unit(benchmark::kMilli
 template <class Model>
 void BM_SlotHeat(benchmark::State& state) {
   const int interval = static_cast<int>(state.range(0));
-  Eigen::setNbThreads(static_cast<int>(state.range(1)));  // 0: Eigen's default, all OpenMP threads
-  Solver<Thesis>& d = dem();
-  const auto hot = make_solver<Model>(interval, warmup_heat);
+  const int threads = static_cast<int>(state.range(1));
+  Solver<Thesis>& d = dem(threads);
+  const auto hot = make_solver<Model>(interval, warmup_heat, threads);
+  const auto profile0 = hot->thermal().profile();
+  const auto updates0 = hot->thermal().updates();
   double wall_hot = 0, wall_dem = 0, cpu_hot = 0, cpu_dem = 0;
   for (auto _ : state) {
     const Clock cd;
@@ -233,16 +237,27 @@ void BM_SlotHeat(benchmark::State& state) {
     state.counters["extra_ns_per_update"] = (ns_hot - ns_dem) * interval;
     state.counters["cpu_extra_ns_per_update"] = (cpu_ns_hot - cpu_ns_dem) * interval;
   }
+  if (const auto du = hot->thermal().updates() - updates0; du > 0) {  // the update's parts, ns per particle and update
+    const auto& p1 = hot->thermal().profile();
+    const double per = 1e9 / (static_cast<double>(du) * n);
+    state.counters["upd_sources"] = (p1.sources - profile0.sources) * per;
+    state.counters["upd_contact"] = (p1.contact - profile0.contact) * per;
+    state.counters["upd_near_build"] = (p1.near_build - profile0.near_build) * per;
+    state.counters["upd_near"] = (p1.near - profile0.near) * per;
+    state.counters["upd_solve"] = (p1.solve - profile0.solve) * per;
+    state.counters["upd_book"] = (p1.book - profile0.book) * per;
+    state.counters["cg_iterations"] = hot->thermal().iterations();
+  }
   state.counters["floor_ratio"] = wall_hot / (steps * floor_seconds(*hot));
   state.counters["her_W"] = hot->thermal().rates().total();
   state.counters["updates"] = static_cast<double>(hot->thermal().updates());
-  state.counters["eigen_threads"] = Eigen::nbThreads();
+  state.counters["threads"] = threads;
 }
 
 #define SLOT_HEAT(M)                                                                                    \
   BENCHMARK_TEMPLATE(BM_SlotHeat, M)                                                                    \
       ->Name("SlotHeat/" #M)                                                                            \
-      ->ArgNames({"interval", "eigen_threads"})                                                         \
+      ->ArgNames({"interval", "threads"})                                                               \
       ->Args({1, 1})                                                                                    \
       ->Args({10, 1})                                                                                   \
       ->Unit(benchmark::kMillisecond)                                                                   \
@@ -251,11 +266,11 @@ SLOT_HEAT(Static);
 SLOT_HEAT(Collisional);
 SLOT_HEAT(Pfp);
 SLOT_HEAT(Radiation);
-SLOT_HEAT(All)->Args({1, 0})->Args({10, 0});  // and with Eigen's threads, as a simulator gets them by default
+SLOT_HEAT(All)->Args({1, 2})->Args({10, 2});
 #undef SLOT_HEAT
 BENCHMARK_TEMPLATE(BM_SlotHeat, Static)
     ->Name("SlotHeat/FieldsOnly")
-    ->ArgNames({"interval", "eigen_threads"})
+    ->ArgNames({"interval", "threads"})
     ->Args({1000000000, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime();

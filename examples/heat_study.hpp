@@ -482,10 +482,27 @@ inline MaterialTable materials(const Options& o) {
 
 // ---------------------------------------------------------------- one case
 
+/// The study's ledger of heat by the thesis's mechanisms (Fig. 6.7), W or J: each mechanism's
+/// HER from the engine's rates (heat::Rates, 0 for one the model lacks), laid out as the study's
+/// checkpoints hold it.
+struct HerLedger {
+  double convection = 0, static_conduction = 0, collisional = 0, pfp = 0, radiation = 0, wall = 0;
+  double net_convection = 0, net_radiation = 0, net_wall = 0;  ///< into the particles
+  double total() const noexcept { return convection + static_conduction + collisional + pfp + radiation + wall; }
+};
+template <class Rates>
+HerLedger ledger_of(const Rates& r) {
+  return {r.template her_of_term<heat::term::gas>(),       r.template her_of<heat::StaticConduction>(),
+          r.template her_of<heat::CollisionalConduction>(), r.template her_of<heat::ParticleFluidParticle>(),
+          r.template her_of<heat::Radiation>(),             r.template her_of<heat::WallConduction>(),
+          r.template net_of_term<heat::term::gas>(),       r.template net_of<heat::Radiation>(),
+          r.template net_of<heat::WallConduction>()};
+}
+
 /// The heat that left the gas for each mechanism, booked between two samples.
 struct HerSample {
   double t = 0;  ///< s, end of the interval
-  heat::HeatRates rate;  ///< W, mean over the interval
+  HerLedger rate;  ///< W, mean over the interval
   double conduction() const { return rate.static_conduction + rate.collisional + rate.pfp; }
 };
 
@@ -518,7 +535,7 @@ struct CaseResult {
   std::size_t discharged_count = 0, particles_start = 0, particles_end = 0;
   std::size_t ore_start = 0, ore_end = 0;
   Ledger energy;
-  heat::HeatRates her_total;        ///< J by mechanism over the case
+  HerLedger her_total;        ///< J by mechanism over the case
   std::vector<double> porosity;     ///< per cell of the mesh, NaN above the bed
   int nx = 0, ny = 0;
   io::Image final_temperature{1, 1};  ///< the last temperature snapshot
@@ -801,7 +818,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     std::int32_t frame = 0;
     double t_last = 0;
     double wall_s = 0;  // run time of the case before this process
-    heat::HeatRates her0, her_last;
+    HerLedger her0, her_last;
   } cs;
   io::VtkSeries series(dir + "particles.pvd"), gas_series(dir + "gas.pvd");
   analysis::SlabField field(study.settings().mesh_cells_x, study.settings().mesh_cells_y, {0, 0, 0},
@@ -833,11 +850,11 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     c.ore_start = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
     E.particles_start = particle_enthalpy(p, cp);
     E.flight_start = heat_in_flight(solver, o);
-    cs.her0 = cs.her_last = solver.thermal().totals();
+    cs.her0 = cs.her_last = ledger_of(solver.thermal().totals());
     cs.t_last = solver.time();
     cs.exchanges = solver.coupling().exchanges();
   }
-  const heat::HeatRates her0 = cs.her0;
+  const HerLedger her0 = cs.her0;
   const double dt_gas = o.dt * o.coupling_interval;
 
   io::write_walls_vtp(dir + "walls.vtp", solver.walls(), solver.settings().box);
@@ -908,7 +925,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     c.T_mean.push_back(mt / m);
     c.T_centre.push_back(mc > 0 ? mtc / mc : std::numeric_limits<double>::quiet_NaN());
     c.T_outer.push_back(m > mc ? (mt - mtc) / (m - mc) : std::numeric_limits<double>::quiet_NaN());
-    const heat::HeatRates now = solver.thermal().totals();
+    const HerLedger now = ledger_of(solver.thermal().totals());
     HerSample h;
     h.t = t;
     const double inv = t > cs.t_last ? 1 / (t - cs.t_last) : 0.0;
@@ -969,7 +986,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   c.discharged_count = study.screws().discharged_count();
   E.particles_end = particle_enthalpy(p, cp);
   E.flight_end = heat_in_flight(solver, o);
-  const heat::HeatRates now = solver.thermal().totals();
+  const HerLedger now = ledger_of(solver.thermal().totals());
   c.her_total.convection = now.convection - her0.convection;
   c.her_total.static_conduction = now.static_conduction - her0.static_conduction;
   c.her_total.collisional = now.collisional - her0.collisional;
@@ -1082,7 +1099,7 @@ inline void write_her_plot(const std::string& path, const std::vector<const Case
       s.width = k == 0 ? 2.5 : 1.0;
       for (std::size_t i = 0; i < c.her.size(); ++i) {
         if (c.t_gas[i] <= 0) continue;  // before the gas: nothing to share
-        const heat::HeatRates& r = c.her[i].rate;
+        const HerLedger& r = c.her[i].rate;
         const double tot = r.total();
         if (!(tot > 0)) continue;
         const double v = m == 0 ? r.convection : m == 1 ? c.her[i].conduction() : r.radiation;
@@ -1103,7 +1120,7 @@ inline void write_curves_csv(const std::string& path, const std::vector<CaseResu
                          "share_radiation"});
   for (const auto& c : cases)
     for (std::size_t i = 0; i < c.t.size(); ++i) {
-      const heat::HeatRates& r = c.her[i].rate;
+      const HerLedger& r = c.her[i].rate;
       const double tot = r.total();
       const double inv = tot > 0 ? 1 / tot : 0.0;
       w.row(c.name, c.burden, c.rate, c.t[i], c.t_gas[i], c.T_mean[i], c.T_mean[i] - kelvin, c.T_centre[i], c.T_outer[i],
@@ -1121,7 +1138,7 @@ inline void write_summary_csv(const std::string& path, const std::vector<CaseRes
                          "her_convection_J", "her_conduction_J", "her_radiation_J", "wall_s"});
   for (const auto& c : cases) {
     const Ledger& E = c.energy;
-    const heat::HeatRates& h = c.her_total;
+    const HerLedger& h = c.her_total;
     w.row(c.name, c.burden, c.rate, c.t_end - c.t_discharge, c.discharged, c.discharged_count, c.max_mass,
           c.particles_start, c.particles_end, c.ore_start, c.ore_end, c.T_mean.empty() ? 0.0 : c.T_mean.back(),
           c.mean_discharge_temperature(), E.in, E.out, E.gas_store, E.particles_end - E.particles_start, E.removed,
@@ -1178,7 +1195,7 @@ inline std::string case_summary(const CaseResult& c) {
     << io::format_number((E.flight_end - E.flight_start) * MJ, 3) << " MJ; residual " << io::format_number(E.residual() * MJ, 3)
     << " MJ (" << io::format_number(100 * E.residual() / std::max(std::abs(E.net_gas()) + std::abs(E.radiation), 1e-300), 3)
     << " %)\n";
-  const heat::HeatRates& h = c.her_total;
+  const HerLedger& h = c.her_total;
   const double tot = h.total() > 0 ? h.total() : 1;
   s << "    HER over the case (sum over particles of |Q|): convection " << io::format_number(h.convection * MJ, 4)
     << " MJ (" << io::format_number(100 * h.convection / tot, 3) << " %), conduction "

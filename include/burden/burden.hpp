@@ -16,6 +16,6 @@
 #include "fluid/grid.hpp"
 #include "fluid/porosity.hpp"
 #include "heat/heat.hpp"
-#include "heat/transfer.hpp"
+#include "heat/engine.hpp"
 #include "model.hpp"
 #include "solver.hpp"

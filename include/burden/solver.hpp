@@ -41,7 +41,7 @@
 #include "core/material.hpp"
 #include "core/timestep.hpp"
 #include "fluid/coupling.hpp"
-#include "heat/transfer.hpp"
+#include "heat/engine.hpp"
 #include "model.hpp"
 #include "neighbor/cell_grid.hpp"
 #include "neighbor/neighbor_list.hpp"
@@ -129,6 +129,9 @@ template <class T, bool = T::has_heat>
 struct thermal_of { using type = NoHeat; };
 template <class T>
 struct thermal_of<T, true> { using type = heat::Engine<typename T::heat>; };
+/// A contact's thermal history as it migrates between ranks (none without heat).
+template <class E> struct carried_of { struct type { std::uint64_t key; }; };
+template <class H> struct carried_of<heat::Engine<H>> { using type = typename heat::Engine<H>::carried_type; };
 }  // namespace detail
 
 template <class Model>
@@ -141,6 +144,7 @@ class Solver {
   using pair_params = typename law_type::Pair;
   using coupling_type = typename detail::coupling_of<traits>::type;
   using thermal_type = typename detail::thermal_of<traits>::type;
+  using carried_age_type = typename detail::carried_of<thermal_type>::type;
   static constexpr bool has_gas = traits::has_gas;
   static constexpr bool has_heat = traits::has_heat;
   static constexpr bool has_convection = has_heat && !std::is_void_v<heat::convection_t<typename traits::heat>>;
@@ -727,7 +731,7 @@ class Solver {
       halo->refresh();
     }
     thermal_.set_threads(threads_used());
-    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls, halo);
+    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls, lists_, skin_, halo);
     long bad = thermal_.bad_particle();
     std::uint64_t id = bad >= 0 ? p_.id[static_cast<std::size_t>(bad)] : 0;
     if (halo) {  // a bad temperature on any rank stops every rank

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 burden_test(test_heat SOURCES convection.cpp conduction.cpp pfp.cpp radiation.cpp wall.cpp bad_input.cpp)
-burden_test(test_heat_integration SOURCES integration.cpp)
+burden_test(test_heat_integration SOURCES integration.cpp engine.cpp)
 if(TARGET burden::openmp)  # the thread-count case needs Eigen's OpenMP path
   target_link_libraries(test_heat_integration PRIVATE burden::openmp)
 endif()

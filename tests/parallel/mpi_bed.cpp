@@ -539,7 +539,7 @@ GasState gas_state(const DomainSolver<M, MpiComm>& d, std::size_t n, const MpiCo
   if constexpr (Solver<M>::has_heat) {
     st.T = gather_temperatures(d, n, world);
     st.thermal = d.thermal_energy();
-    st.booked = d.heat_rates().convection;
+    st.booked = d.heat_rates().template her_of_term<heat::term::gas>();
     // each owned-ghost pair's age lives on both ranks: counted on the rank owning the lower id
     const auto& p = d.local().particles();
     std::vector<std::uint64_t> ids(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(d.owned()));
@@ -570,7 +570,7 @@ GasState gas_state(const Solver<M>& s) {
       st.T.at(p.id[i]) = T;
       st.thermal += p.mass[i] * s.materials()[p.material[i]].heat_capacity * T;
     }
-    st.booked = s.thermal().rates().convection;
+    st.booked = s.thermal().rates().template her_of_term<heat::term::gas>();
     st.ages = s.thermal().ages_of([](std::uint64_t) { return true; }).size();
   }
   return st;

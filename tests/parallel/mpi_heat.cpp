@@ -105,6 +105,19 @@ Scene hot_bed(int layers = 9, int side = 6) {
 
 
 
+/// The engine's rates (heat::Rates) by the mechanisms this test names; 0 for one a model lacks.
+struct Ledger {
+  double static_conduction, collisional, pfp, radiation, net_radiation, wall, net_wall, all;
+  double total() const noexcept { return all; }
+};
+template <class R>
+Ledger ledger(const R& r) {
+  return {r.template her_of<heat::StaticConduction>(), r.template her_of<heat::CollisionalConduction>(),
+          r.template her_of<heat::ParticleFluidParticle>(), r.template her_of<heat::Radiation>(),
+          r.template net_of<heat::Radiation>(), r.template her_of<heat::WallConduction>(),
+          r.template net_of<heat::WallConduction>(), r.total()};
+}
+
 struct IdT {
   std::uint64_t id;
   double T;
@@ -143,7 +156,7 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
   const double wall = world.max(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   const double comm_share = world.max((dom.comm().comm_seconds() - comm0) / wall);
   const double e1 = dom.thermal_energy();
-  const heat::HeatRates rates = dom.heat_rates(), totals = dom.local().thermal().totals();
+  const Ledger rates = ledger(dom.heat_rates()), totals = ledger(dom.local().thermal().totals());
   const auto g = dom.gather();
   Buffer mine;
   {
@@ -188,8 +201,8 @@ void compare(const char* name, const Scene& c, int steps, bool closed, double to
       Tmin = std::min(Tmin, T[i]);
       Tmax = std::max(Tmax, T[i]);
     }
-    const heat::HeatRates& rr = ref.thermal().rates();
-    const heat::HeatRates& rt = ref.thermal().totals();
+    const Ledger rr = ledger(ref.thermal().rates());
+    const Ledger rt = ledger(ref.thermal().totals());
     const double re1 = energy_of(ref);
     // a rate agrees to 1e-8 of itself, or of 1e-6 of the total (a mechanism nearly idle)
     auto near = [](double a, double b, double scale) { return std::abs(a - b) <= 1e-8 * (std::abs(b) + 1e-6 * scale); };

@@ -15,13 +15,22 @@
 #include <limits>
 #include <numbers>
 
+#include "terms.hpp"
+
 namespace burden::heat {
 
 /// Static contact conduction, eq. 3.20 (Batchelor & O'Brien, Proc. R. Soc. Lond. A 355 (1977) 313;
 /// Cheng, Yu & Zulli, Chem. Eng. Sci. 54 (1999) 4199): G = 4 r_c / (1/k_i + 1/k_j), the two
 /// half-spaces' constriction resistances 1/(4 k r_c) in series.
 struct StaticConduction {
+  using term = heat::term::contact;
   static constexpr const char* name = "static";
+
+  /// The engine's call (heat/terms.hpp): eq. 3.20 over the share of the update the contact
+  /// conducts statically (all of it without a collisional stage).
+  double contact(const PairView& q) const noexcept {
+    return std::max(q.static_share, 0.0) * conductance(q.contact_radius, q.mi->conductivity, q.mj->conductivity);
+  }
 
   double conductance(double contact_radius, double k_i, double k_j) const noexcept {
     return contact_radius > 0.0 ? 4.0 * contact_radius / (1.0 / k_i + 1.0 / k_j) : 0.0;
@@ -59,7 +68,38 @@ struct CollisionInput {
 /// The root is evaluated in whichever of its two algebraically equal forms does not cancel, so it
 /// is accurate through c1 = 0 (x = 0.555).
 struct CollisionalConduction {
+  using term = heat::term::contact;
   static constexpr const char* name = "collisional";
+  /// The collisional stage comes first in a contact: static conduction gets the rest of the update.
+  static constexpr bool claims_contact_time = true;
+
+  /// Per contact, kept from its first touch (zero while apart: age > 0 once seen).
+  struct History {
+    double age;  ///< s since the pair was first seen touching
+    double t_c;  ///< its collision time at the first-touch normal speed (0: formed at rest)
+    double g;    ///< eq. 3.21's conductance with the impact's largest contact radius, W/K
+  };
+
+  /// The engine's call (heat/terms.hpp): at first touch the impact's normal speed sets t_c and the
+  /// largest contact radius (a contact formed at rest has none: t_c = inf, so it conducts
+  /// statically); over an update of length dt the contact conducts collisionally for the part
+  /// before t_c, and leaves the rest to the static law.
+  double contact(PairView& q, History& h) const noexcept {
+    if (h.age == 0.0) {
+      const double vn = std::abs(dot(q.vj - q.vi, q.d)) / std::max(q.dist, 1e-300);
+      const double m_eff = 1.0 / (1.0 / q.mass_i + 1.0 / q.mass_j);
+      const double E = mix(*q.mi, *q.mj).E_star;
+      const double tc = collision_time(m_eff, E, q.r_eff, vn);
+      const double rc_max = max_contact_radius(m_eff, E, q.r_eff, vn);
+      const CollisionInput ci{rc_max, tc, q.mi->density, q.mi->heat_capacity, q.mi->conductivity,
+                              q.mj->density, q.mj->heat_capacity, q.mj->conductivity};
+      h = {0.0, std::isfinite(tc) ? tc : 0.0, conductance(ci)};
+    }
+    const double f = std::clamp((h.t_c - h.age) / q.dt, 0.0, 1.0);  // share of this update before t_c
+    h.age += q.dt;
+    q.static_share -= f;
+    return f * h.g;
+  }
 
   /// Zhou, Yu & Horio's c'(x, Fo), x = (rho c)_i/(rho c)_j > 0, Fo >= 0.
   static double c_prime(double x, double fo) noexcept {
@@ -118,6 +158,17 @@ struct CollisionalConduction {
     const double t_coll = std::min(t_d, t_c);
     const double t_static = t_d > t_c ? t_d - t_c : 0.0;
     return (g_collisional * t_coll + g_static * t_static) * delta_T;
+  }
+};
+
+/// Particle-wall conduction: the wall as a particle of infinite radius and its own material
+/// (MODEL.md section 4), at the temperature heat::Settings::wall_temperature gives the wall:
+/// eq. 3.20 with the Hertz radius sqrt(R_i overlap).
+struct WallConduction {
+  using term = heat::term::wall;
+  static constexpr const char* name = "wall";
+  double wall(double radius, double overlap, double k_i, double k_wall) const noexcept {
+    return StaticConduction{}.conductance(StaticConduction::hertz_contact_radius(radius, overlap), k_i, k_wall);
   }
 };
 

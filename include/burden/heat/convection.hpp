@@ -18,6 +18,8 @@
 
 #include "../core/error.hpp"
 
+#include "terms.hpp"
+
 namespace burden::heat {
 
 /// What a convection correlation needs of one particle and its cell.
@@ -52,6 +54,7 @@ concept ConvectionLaw = std::copy_constructible<L> && requires(const L& law, con
 /// recent literature data"; Zhou, Yu & Zulli, AIChE J. 55 (2009) 868). The 2 is the conduction
 /// limit of a sphere in still gas (the thesis calls it natural convection).
 struct NusseltThesis {
+  using term = heat::term::gas;
   static constexpr const char* name = "thesis";
   double a = 1.2;
   double b = 0.5;
@@ -67,6 +70,7 @@ struct NusseltThesis {
 /// Ranz & Marshall, Chem. Eng. Prog. 48 (1952) 141 and 173: Nu = 2 + 0.6 Re^(1/2) Pr^(1/3), for a
 /// single sphere (their evaporating drops, Re up to about 200).
 struct RanzMarshall {
+  using term = heat::term::gas;
   static constexpr const char* name = "ranz_marshall";
 
   double nusselt(const ConvectionInput& in) const noexcept {
@@ -80,6 +84,7 @@ struct RanzMarshall {
 ///   Nu = (7 - 10 eps + 5 eps^2)(1 + 0.7 Re^0.2 Pr^(1/3)) + (1.33 - 2.4 eps + 1.2 eps^2) Re^0.7 Pr^(1/3).
 /// At Re = 0 it gives 7 - 10 eps + 5 eps^2: 2 at eps = 1 (the single sphere), 3.8 at eps = 0.4.
 struct Gunn {
+  using term = heat::term::gas;
   static constexpr const char* name = "gunn";
 
   double nusselt(const ConvectionInput& in) const noexcept {

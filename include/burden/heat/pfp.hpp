@@ -52,6 +52,8 @@
 #include <limits>
 #include <numbers>
 
+#include "terms.hpp"
+
 namespace burden::heat {
 
 /// What eq. 3.19 needs of one pair.
@@ -252,7 +254,16 @@ inline double pfp_quadrature(const PfpInput& in, double rel_tol = 1e-10) noexcep
 /// Particle-fluid-particle conduction, eq. 3.19, in closed form (see the header comment): the fast
 /// kernel for the pair loop.
 struct ParticleFluidParticle {
+  using term = heat::term::near;
   static constexpr const char* name = "pfp";
+
+  /// The engine's calls (heat/terms.hpp): pairs beyond 2H = R are neglected, so none conducts
+  /// beyond a centre distance of r_i + r_j + R (the factor keeps 2H = R itself inside).
+  static double reach(double ri, double rj) noexcept { return (ri + rj + pair_radius(ri, rj)) * (1.0 + 1e-12); }
+  double near(const PairView& q) const noexcept {
+    return conductance(PfpInput{pair_radius(q.ri, q.rj), 0.5 * (q.dist - q.ri - q.rj), q.contact_radius, q.gas.eps,
+                                q.mi->conductivity, q.mj->conductivity, q.k_f});
+  }
 
   double conductance(const PfpInput& in) const noexcept {
     using namespace detail::pfp;

@@ -12,11 +12,15 @@
 // other than i itself is then empty, so T_local = T_f: the particle radiates to the gas (and what
 // lies beyond it, at the gas's temperature).
 #pragma once
+#include <algorithm>
 #include <numbers>
+
+#include "terms.hpp"
 
 namespace burden::heat {
 
 struct Radiation {
+  using term = heat::term::environment;
   static constexpr const char* name = "radiation";
   /// Stefan-Boltzmann constant, W/(m^2 K^4) (CODATA 2018, exact in the 2019 SI).
   static constexpr double sigma = 5.670374419e-8;
@@ -48,6 +52,31 @@ struct Radiation {
   static constexpr double radius(double d_p) noexcept { return 2.0 * d_p; }
   /// The sphere's surface pi d^2, m^2.
   static constexpr double area(double d_p) noexcept { return std::numbers::pi * d_p * d_p; }
+
+  // ---- the engine's calls (heat/terms.hpp) ----
+
+  /// Pairs farther apart than this see each other in neither neighbourhood, m.
+  static double reach(double ri, double rj) noexcept { return radius(2.0 * std::max(ri, rj)); }
+  /// Eq. 3.23's neighbours of one particle: their summed temperature and count.
+  struct Neighbourhood {
+    double T_sum = 0.0;
+    int count = 0;
+  };
+  static void neighbours(double dist, double ri, double rj, double Ti, double Tj, Neighbourhood& ni,
+                         Neighbourhood& nj) noexcept {
+    if (dist < radius(2.0 * ri)) { ni.T_sum += Tj; ++ni.count; }
+    if (dist < radius(2.0 * rj)) { nj.T_sum += Ti; ++nj.count; }
+  }
+  /// The conductance to the environment and the environment's temperature.
+  struct Exchange {
+    double G, T;
+  };
+  /// Radiation as its exact secant conductance at the current temperatures (heat/engine.hpp).
+  Exchange environment(const Neighbourhood& n, GasView g, const Material& m, double r, double T) const noexcept {
+    const double mean = n.count ? n.T_sum / n.count : g.T;
+    const double Tl = local_temperature(g.eps, g.T, mean, n.count);
+    return {secant_conductance(m.emissivity, 4.0 * std::numbers::pi * r * r, Tl, T), Tl};
+  }
 };
 
 }  // namespace burden::heat

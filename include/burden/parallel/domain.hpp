@@ -379,7 +379,7 @@ class DomainSolver {
     return comm_.sum(e);
   }
   /// Heat: the last update's rates by mechanism, W, over every rank (the engine sums them).
-  const heat::HeatRates& heat_rates() const requires(solver_type::has_heat) { return solver_.thermal().rates(); }
+  const auto& heat_rates() const requires(solver_type::has_heat) { return solver_.thermal().rates(); }
   /// Heat: bytes this rank sent for the thermal solve's halo (ghost values per CG iteration).
   std::uint64_t heat_halo_bytes() const noexcept { return heat_bytes_; }
 
@@ -472,10 +472,10 @@ class DomainSolver {
     // heat: the contact ages, an owned-ghost pair's (on both ranks) from the rank owning its lower id
     if constexpr (solver_type::has_heat) {
       auto ages = solver_.thermal().ages_of([&](std::uint64_t id) { return std::binary_search(ids.begin(), ids.end(), id); });
-      std::erase_if(ages, [&](const heat::CarriedAge& a) { return !std::binary_search(ids.begin(), ids.end(), a.key >> 32); });
+      std::erase_if(ages, [&](const typename solver_type::carried_age_type& a) { return !std::binary_search(ids.begin(), ids.end(), a.key >> 32); });
       Writer wa(mine);
       wa.put(static_cast<std::uint64_t>(ages.size()));
-      for (const heat::CarriedAge& a : ages) wa.put(a);
+      for (const typename solver_type::carried_age_type& a : ages) wa.put(a);
     }
     // gas: the replica is the same on every rank; the cells' reaction is each rank's share
     [[maybe_unused]] std::vector<Vec3> reaction;
@@ -494,7 +494,7 @@ class DomainSolver {
         std::vector<Vec3> x_build;
         pairs.clear();
         walls.clear();
-        [[maybe_unused]] std::vector<heat::CarriedAge> ages;
+        [[maybe_unused]] std::vector<typename solver_type::carried_age_type> ages;
         for (const Buffer& b : parts) {
           Reader r(b);
           const auto m = r.template get<std::uint64_t>();
@@ -506,7 +506,7 @@ class DomainSolver {
           unpack_entries(r, walls);
           if constexpr (solver_type::has_heat) {
             const auto na = r.template get<std::uint64_t>();
-            for (std::uint64_t k = 0; k < na; ++k) ages.push_back(r.template get<heat::CarriedAge>());
+            for (std::uint64_t k = 0; k < na; ++k) ages.push_back(r.template get<typename solver_type::carried_age_type>());
           }
         }
         const std::vector<std::uint32_t> order = sort_by_id(all);
@@ -747,7 +747,7 @@ class DomainSolver {
     Buffer owned;  ///< the particle records this slab owns
     std::uint64_t count = 0;
     std::vector<Entry> pairs, walls;
-    std::vector<heat::CarriedAge> ages;  ///< heat: the contact ages of the same pairs
+    std::vector<typename solver_type::carried_age_type> ages;  ///< heat: the contact ages of the same pairs
   };
 
   /// The checkpoint read whole, then this rank's share picked: the particles its slab owns, and
@@ -1207,16 +1207,16 @@ class DomainSolver {
       std::sort(ids[d].begin(), ids[d].end());
       Writer w(out[d]);
       if (ids[d].empty()) continue;
-      for (const heat::CarriedAge& a : solver_.thermal().ages_of(
+      for (const typename solver_type::carried_age_type& a : solver_.thermal().ages_of(
                [&](std::uint64_t id) { return std::binary_search(ids[d].begin(), ids[d].end(), id); }))
         w.put(a);
     }
     comm_.sendrecv(out[1], up(), in[0], down());
     comm_.sendrecv(out[0], down(), in[1], up());
-    std::vector<heat::CarriedAge> got;
+    std::vector<typename solver_type::carried_age_type> got;
     for (auto& b : in) {
       Reader r(b);
-      while (!r.done()) got.push_back(r.template get<heat::CarriedAge>());
+      while (!r.done()) got.push_back(r.template get<typename solver_type::carried_age_type>());
     }
     solver_.thermal().carry_ages(got);
   }
