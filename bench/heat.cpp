@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // Each heat-transfer kernel alone on 4096 random but realistic states: ns per evaluation. Particles
 // 3-30 mm in radius, eps 0.25-0.95, k_p 0.1-100 W/(m K), k_f 0.02-0.1; PFP pairs from H/R = -0.05
-// (Hertz r_c) to 0.5, the closed form against the adaptive quadrature it replaces.
+// (Hertz r_c) to 0.5, the closed form against the adaptive quadrature it replaces; and the same
+// pairs as one material and gas (the thesis's ore, k_p = 80, k_f = 0.0262: one lambda), the closed
+// form against the table (heat/pfp_table.hpp) built for that lambda.
 #include <benchmark/benchmark.h>
 
 #include <burden/core/random.hpp>
 #include <burden/heat/heat.hpp>
+#include <burden/heat/pfp_table.hpp>
 
 #include <cmath>
 #include <vector>
@@ -92,6 +95,19 @@ const std::vector<PfpInput>& pairs() {
   return in;
 }
 
+/// pairs() as the thesis's ore in air: R, H, r_c and eps the same, one lambda = 0.0262 (2/80).
+const std::vector<PfpInput>& ore_pairs() {
+  static const std::vector<PfpInput> in = [] {
+    std::vector<PfpInput> out = pairs();
+    for (PfpInput& p : out) {
+      p.k_i = p.k_j = 80.0;
+      p.k_f = 0.0262;
+    }
+    return out;
+  }();
+  return in;
+}
+
 template <class In, class F>
 void run(benchmark::State& state, const std::vector<In>& in, const F& kernel) {
   for (auto _ : state)
@@ -122,6 +138,16 @@ void BM_Heat_PfpClosedForm(benchmark::State& s) {
 void BM_Heat_PfpQuadrature(benchmark::State& s) {
   run(s, pairs(), [](const PfpInput& p) { return pfp_quadrature(p); });
 }
+void BM_Heat_PfpClosedFormOre(benchmark::State& s) {
+  run(s, ore_pairs(), [](const PfpInput& p) { return ParticleFluidParticle{}.conductance(p); });
+}
+void BM_Heat_PfpTableOre(benchmark::State& s) {
+  static const PfpTable table(0.0262 * (1.0 / 80.0 + 1.0 / 80.0));
+  run(s, ore_pairs(), [](const PfpInput& p) { return table.conductance(p.R, p.gap_half, p.eps, p.k_f); });
+}
+void BM_Heat_PfpTableBuild(benchmark::State& s) {  // one table, ms
+  for (auto _ : s) benchmark::DoNotOptimize(PfpTable(0.0262 * (2.0 / 80.0)).lambda());
+}
 void BM_Heat_Radiation(benchmark::State& s) {
   run(s, contacts(), [](const Contact& c) {
     const Radiation rad;
@@ -137,6 +163,9 @@ BENCHMARK(BM_Heat_Collisional);
 BENCHMARK(BM_Heat_CollisionTime);
 BENCHMARK(BM_Heat_PfpClosedForm);
 BENCHMARK(BM_Heat_PfpQuadrature);
+BENCHMARK(BM_Heat_PfpClosedFormOre);
+BENCHMARK(BM_Heat_PfpTableOre);
+BENCHMARK(BM_Heat_PfpTableBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Heat_Radiation);
 
 }  // namespace
