@@ -17,7 +17,7 @@ namespace {
 using namespace burden;
 using namespace burden::heat;
 
-/// The tolerance the table meets: the worst measured is 3.7e-7 (docs/model.md).
+/// The tolerance the table meets: the worst measured is 3.9e-7 (docs/model.md).
 constexpr double tolerance = 5e-7;
 
 /// Several lambdas from 1e-4 to 2, with the thesis's ore (k_f = 0.0262, k_p = 80 W/(m K)).
