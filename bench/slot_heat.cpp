@@ -28,7 +28,9 @@
 //                              and update: sources (capacities, gas heat), contact (contact terms over
 //                              the DEM's list), near_build (the near list's rebuilds), near (near and
 //                              environment terms), solve (the conjugate gradient), book (flows by
-//                              mechanism); cg_iterations those of the last update
+//                              mechanism); cg_iterations those of the last update, pairs_per_particle
+//                              its conducting pairs (a touching pair counts once for its contact
+//                              terms and once for PFP), near_builds the near list's builds so far
 //   floor_ratio                as bench_slot_bed: the step against the memory-bandwidth floor of
 //                              its DEM data (particle state incl. the thermal fields, pair list)
 // Threads: the second argument is Settings::threads for the heat solver and for the DEM-only one
@@ -247,6 +249,8 @@ void BM_SlotHeat(benchmark::State& state) {
     state.counters["upd_solve"] = (p1.solve - profile0.solve) * per;
     state.counters["upd_book"] = (p1.book - profile0.book) * per;
     state.counters["cg_iterations"] = hot->thermal().iterations();
+    state.counters["pairs_per_particle"] = static_cast<double>(hot->thermal().conducting_pairs()) / n;
+    state.counters["near_builds"] = static_cast<double>(hot->thermal().near_builds());
   }
   state.counters["floor_ratio"] = wall_hot / (steps * floor_seconds(*hot));
   state.counters["her_W"] = hot->thermal().rates().total();

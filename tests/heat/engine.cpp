@@ -61,7 +61,7 @@ struct Hot {
 /// 6 layers of 6 x 6 spheres of 4-5 mm falling onto a floor held at 600 K (x-z periodic), 1200 K
 /// at the bottom to 400 K at the top: every mechanism moves heat, contacts begin and end.
 template <class Model>
-Solver<Model> falling_bed(int threads = 1) {
+Solver<Model> falling_bed(int threads = 1, int layers = 6, int side = 6) {
   Material m;
   m.youngs_modulus = 1e6;
   m.friction = 0.4;
@@ -73,8 +73,7 @@ Solver<Model> falling_bed(int threads = 1) {
   Walls walls;
   walls.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
   Settings s;
-  const int layers = 6, side = 6;
-  const double w = 0.08;
+  const double w = 0.08 * side / 6.0;
   s.box.lo = {0, 0, 0};
   s.box.hi = {w, 0.02 * layers + 0.03, w};
   s.box.periodic = {true, false, true};
@@ -244,4 +243,23 @@ TEST_CASE("heat engine: the particles' energy changes by the booked radiation an
   INFO("energy change " << e1 - e0 << " J, booked " << booked << " J");
   CHECK(std::abs(booked) > 1.0);
   CHECK(e1 - e0 == Approx(booked).epsilon(1e-9));
+}
+
+TEST_CASE("heat engine: the update is the same to the bit on 1 and 2 threads", "[heat][engine][threads]") {
+  // 2,352 spheres: enough for the threaded passes (2,048 and more)
+  Solver<Hot> one = falling_bed<Hot>(1, 12, 14), two = falling_bed<Hot>(2, 12, 14);
+  for (int k = 0; k < 40; ++k) {
+    one.run(5);
+    two.run(5);
+  }
+  const auto& T1 = one.particles().get<field::Temperature>();
+  const auto& T2 = two.particles().get<field::Temperature>();
+  const auto& Q1 = one.particles().get<field::HeatFlow>();
+  const auto& Q2 = two.particles().get<field::HeatFlow>();
+  REQUIRE(T1.size() == 2352);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < T1.size(); ++i) differ += (T1[i] != T2[i]) + (Q1[i] != Q2[i]);
+  CHECK(differ == 0);
+  CHECK(one.thermal().totals().total() == two.thermal().totals().total());
+  CHECK(one.thermal().rates().her_of<heat::ParticleFluidParticle>() > 0);
 }

@@ -6,7 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <burden/core/random.hpp>
-#include <burden/heat/pfp_table.hpp>
+#include <burden/heat/conduction.hpp>
+#include <burden/heat/pfp.hpp>
 
 #include <cmath>
 #include <limits>
@@ -151,4 +152,49 @@ TEST_CASE("table: lambda outside 0 < lambda <= 2 throws naming the parameter and
   CHECK_NOTHROW(PfpTable(2.0));
   CHECK_NOTHROW(PfpTable(1e-6));
   CHECK(PfpTable(0.5).lambda() == 0.5);
+}
+
+TEST_CASE("the PFP mechanism evaluates the engine's pairs from its tables, or in closed form when told", "[heat][pfp]") {
+  // two materials of the thesis's ore and coke conductivities, and one that conducts worse than
+  // the gas (lambda > 2): that pair stays in closed form
+  MaterialTable mat;
+  for (double k : {80.0, 5.0, 0.01}) {
+    Material m;
+    m.conductivity = k;
+    mat.add(m);
+  }
+  const double k_f = 0.0262;
+  ParticleFluidParticle tab, closed;
+  closed.tabulated = false;
+  tab.prepare(mat, k_f);
+  closed.prepare(mat, k_f);
+  Random rng(3);
+  double worst = 0;
+  for (int n = 0; n < 20000; ++n) {
+    heat::PairView q{};
+    q.ai = static_cast<std::uint32_t>(n % 3);
+    q.aj = static_cast<std::uint32_t>((n / 3) % 3);
+    q.mi = &mat[q.ai];
+    q.mj = &mat[q.aj];
+    q.ri = 0.01 + 0.03 * rng.uniform(0, 1);
+    q.rj = 0.01 + 0.03 * rng.uniform(0, 1);
+    const double R = pair_radius(q.ri, q.rj);
+    q.dist = q.ri + q.rj + R * rng.uniform(-0.19, 1.0);  // H/R from -0.095 to 0.5
+    q.overlap = q.ri + q.rj - q.dist;
+    q.R = R;
+    q.r_eff = 0.5 * R;
+    q.contact_radius = StaticConduction::hertz_contact_radius(q.r_eff, q.overlap);
+    q.gas = {1000.0, rng.uniform(0.2, 1.0)};
+    q.k_f = k_f;
+    const double a = tab.near(q), b = closed.near(q);
+    REQUIRE(b > 0.0);
+    if (q.ai == 2 || q.aj == 2) {
+      REQUIRE(a == b);  // lambda > 2: not tabulated
+    } else {
+      worst = std::max(worst, std::abs(a - b) / b);
+    }
+  }
+  INFO("worst relative difference " << worst);
+  CHECK(worst > 1e-12);  // the table is in use
+  CHECK(worst < tolerance);
 }

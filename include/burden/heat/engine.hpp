@@ -21,9 +21,9 @@
 //   their per-contact histories (the collisional stage's age) are kept on its pairs and carried
 //   across its rebuilds by the particles' ids, as the contact laws' histories are;
 // - near and environment terms (PFP, radiation's neighbourhood) reach beyond the DEM's cutoff:
-//   they run over a near list of the pairs within the policy's reach plus the DEM's skin, built
-//   when the DEM's list is rebuilt or a particle moved half a skin since (a copy of the engine,
-//   the last good state's, does not carry it: it is rebuilt on demand, to the same order).
+//   they run over a near list of the pairs within the policy's reach plus the DEM's skin,
+//   rebuilt when the slots changed or a particle moved half a skin since (a copy of the
+//   engine, the last good state's, does not carry it: it is rebuilt on demand, to the same order).
 // Frozen particles (inverse mass 0) are never listed with each other by the DEM: the contact
 // terms of two touching frozen particles come from the near list (built for them alone when the
 // policy has no near terms), their histories kept by pair key.
@@ -51,6 +51,13 @@
 #include "../neighbor/cell_grid.hpp"
 #include "../neighbor/neighbor_list.hpp"
 #include "transfer.hpp"
+
+#if defined(BURDEN_WITH_OPENMP) && defined(_OPENMP)
+#include <omp.h>
+#define BURDEN_HEAT_OMP 1
+#else
+#define BURDEN_HEAT_OMP 0
+#endif
 
 namespace burden::heat {
 
@@ -89,7 +96,6 @@ struct NoPairState {
 struct NearList {
   NeighborList<NoPairState> list;
   bool valid = false;
-  std::uint64_t dem_builds = 0;  ///< the DEM list's build it was made with
   NearList() = default;
   NearList(const NearList&) {}
   NearList& operator=(const NearList&) {
@@ -196,8 +202,9 @@ class Engine<Transfer<Ms...>> {
   std::uint64_t updates() const noexcept { return updates_; }
   /// Conjugate-gradient iterations of the last update.
   int iterations() const noexcept { return iterations_; }
-  /// Near-list builds so far (diagnostics).
+  /// Near-list builds so far, and the conducting pairs of the last update (diagnostics).
   std::uint64_t near_builds() const noexcept { return near_builds_; }
+  std::size_t conducting_pairs() const noexcept { return gt_.size(); }
   /// Wall time spent in each part of the updates so far, s (the profile of docs/performance.md).
   struct Profile {
     double sources = 0, contact = 0, near_build = 0, near = 0, walls = 0, solve = 0, book = 0;
@@ -390,71 +397,104 @@ class Engine<Transfer<Ms...>> {
   };
 
   // ---- the pair passes ----
+  // Threads take contiguous ranges of rows and write their pairs to their own chunk; the chunks
+  // are joined in row order and the diagonal summed after, in that order, and each particle's
+  // neighbourhood is summed over its own pairs and then the pairs it is the partner of: the update
+  // is the same to the bit on any number of threads.
 
-  template <class P>
+  /// One thread's pairs of one pass.
+  struct Chunk {
+    std::vector<std::uint32_t> pi, pj;
+    std::vector<double> g;  ///< n_pair per pair
+    std::vector<Carried> frozen;
+    void clear() {
+      pi.clear();
+      pj.clear();
+      g.clear();
+      frozen.clear();
+    }
+    void push(std::size_t i, std::size_t j, const std::array<double, n_pair>& gs) {
+      double G = 0.0;
+      for (double v : gs) G += v;
+      if (!(G > 0.0)) return;
+      pi.push_back(static_cast<std::uint32_t>(i));
+      pj.push_back(static_cast<std::uint32_t>(j));
+      g.insert(g.end(), gs.begin(), gs.end());
+    }
+  };
+
+  int team(std::size_t n) const noexcept {
+#if BURDEN_HEAT_OMP
+    const int t = threads_ > 0 ? threads_ : omp_get_max_threads();
+    return n >= 2048 ? std::max(t, 1) : 1;
+#else
+    (void)n;
+    return 1;
+#endif
+  }
+
+  /// body(lo, hi, thread) over [0, rows) split into `threads` contiguous ranges.
+  template <class Body>
+  static void over_ranges(std::size_t rows, int threads, Body&& body) {
+#if BURDEN_HEAT_OMP
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+      {
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        const auto T = static_cast<std::size_t>(omp_get_num_threads());
+        body(rows * t / T, rows * (t + 1) / T, t);
+      }
+      return;
+    }
+#endif
+    (void)threads;
+    body(std::size_t{0}, rows, std::size_t{0});
+  }
+
+  /// The chunks' pairs, in order, into the update's list; their conductances onto the diagonal.
+  void join(std::vector<Chunk>& chunks) {
+    for (Chunk& c : chunks) {
+      pi_.insert(pi_.end(), c.pi.begin(), c.pi.end());
+      pj_.insert(pj_.end(), c.pj.begin(), c.pj.end());
+      g_.insert(g_.end(), c.g.begin(), c.g.end());
+    }
+    const std::size_t first = gt_.size();
+    gt_.resize(pi_.size());
+    for (std::size_t k = first; k < pi_.size(); ++k) {
+      double G = 0.0;
+      for (std::size_t s = 0; s < n_pair; ++s) G += g_[k * n_pair + s];
+      gt_[k] = G;
+      diag_[pi_[k]] += G;
+      diag_[pj_[k]] += G;
+    }
+  }
+
+  /// The pair as the near terms see it: geometry, materials (and, for contact terms, motion).
+  template <bool Motion, class P>
   PairView view(const P& p, const MaterialTable& mat, std::size_t i, std::size_t j, const Vec3& d, double dist,
                 double dt) const {
     const double ri = p.radius[i], rj = p.radius[j];
-    const double overlap = ri + rj - dist;
-    const double r_eff = ri * rj / (ri + rj);
     PairView q{};
     q.ri = ri;
     q.rj = rj;
     q.dist = dist;
-    q.overlap = overlap;
-    q.r_eff = r_eff;
-    q.contact_radius = StaticConduction::hertz_contact_radius(r_eff, overlap);
+    q.overlap = ri + rj - dist;
+    q.R = 2.0 * ri * rj / (ri + rj);
+    q.r_eff = 0.5 * q.R;
+    q.contact_radius = StaticConduction::hertz_contact_radius(q.r_eff, q.overlap);
     q.d = d;
-    q.vi = p.v[i];
-    q.vj = p.v[j];
-    q.mass_i = p.mass[i];
-    q.mass_j = p.mass[j];
+    if constexpr (Motion) {
+      q.vi = p.v[i];
+      q.vj = p.v[j];
+      q.mass_i = p.mass[i];
+      q.mass_j = p.mass[j];
+    }
     q.ai = p.material[i];
     q.aj = p.material[j];
     q.mi = &mat[q.ai];
     q.mj = &mat[q.aj];
     q.dt = dt;
     return q;
-  }
-
-  void push_pair(std::size_t i, std::size_t j, const std::array<double, n_pair>& g) {
-    double G = 0.0;
-    for (double v : g) G += v;
-    if (!(G > 0.0)) return;
-    diag_[i] += G;
-    diag_[j] += G;
-    pi_.push_back(static_cast<std::uint32_t>(i));
-    pj_.push_back(static_cast<std::uint32_t>(j));
-    gt_.push_back(G);
-    g_.insert(g_.end(), g.begin(), g.end());
-  }
-
-  /// Contact terms over the DEM's list; their histories follow its pairs.
-  template <class P, class Lists>
-  void contact_pass(const P& p, const MaterialTable& mat, const NearestImage& image, double dt, const Lists& lists) {
-    if constexpr (has_contact_history) align_histories(p, lists);
-    const std::size_t n = lists.offset.empty() ? 0 : lists.offset.size() - 1;
-    for (std::size_t i = 0; i < n && i < rows_; ++i) {
-      const Vec3 xi = p.x[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t k = lists.offset[i]; k < lists.offset[i + 1]; ++k) {
-        const std::uint32_t j = lists.partner[k];
-        const Vec3 d = image(p.x[j] - xi);
-        const double d2 = norm2(d), cut = ri + p.radius[j];
-        if (!(d2 < cut * cut)) {
-          if constexpr (has_contact_history) hist_[k] = history_type{};  // apart: the contact ended
-          continue;
-        }
-        PairView q = view(p, mat, i, j, d, std::sqrt(d2), dt);
-        std::array<double, n_pair> g{};
-        if constexpr (has_contact_history) run_contact(q, g, hist_[k]);
-        else {
-          history_type none{};
-          run_contact(q, g, none);
-        }
-        push_pair(i, j, g);
-      }
-    }
   }
 
   /// The contact mechanisms on one touching pair: those that take part of the contact's time
@@ -475,8 +515,46 @@ class Engine<Transfer<Ms...>> {
     });
   }
 
+  /// Contact terms over the DEM's list; their histories follow its pairs.
+  template <class P, class Lists>
+  void contact_pass(const P& p, const MaterialTable& mat, const NearestImage& image, double dt, const Lists& lists) {
+    if constexpr (has_contact_history) align_histories(p, lists);
+    const std::size_t rows = std::min(rows_, lists.offset.empty() ? 0 : lists.offset.size() - 1);
+    const int T = team(p.size());
+    contact_chunks_.resize(static_cast<std::size_t>(T));
+    over_ranges(rows, T, [&](std::size_t lo, std::size_t hi, std::size_t t) {
+      Chunk& out = contact_chunks_[t];
+      out.clear();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const Vec3 xi = p.x[i];
+        const double ri = p.radius[i];
+        for (std::uint32_t k = lists.offset[i]; k < lists.offset[i + 1]; ++k) {
+          const std::uint32_t j = lists.partner[k];
+          const Vec3 d = image(p.x[j] - xi);
+          const double d2 = norm2(d), cut = ri + p.radius[j];
+          if (!(d2 < cut * cut)) {
+            if constexpr (has_contact_history) hist_[k] = history_type{};  // apart: the contact ended
+            continue;
+          }
+          PairView q = view<true>(p, mat, i, j, d, std::sqrt(d2), dt);
+          std::array<double, n_pair> g{};
+          if constexpr (has_contact_history) {
+            run_contact(q, g, hist_[k]);
+          } else {
+            history_type none{};
+            run_contact(q, g, none);
+          }
+          out.push(i, j, g);
+        }
+      }
+    });
+    join(contact_chunks_);
+  }
+
   /// Near and environment terms over the near list, and the contact terms of pairs of frozen
-  /// particles (which the DEM never lists).
+  /// particles (which the DEM never lists). Pass 1 over the pairs: their distance, the near and
+  /// frozen contact terms; pass 2 over the particles: the environment terms from each one's
+  /// neighbours.
   template <class P, class GasAt, class Lists, class Built>
   void near_pass(const P& p, const MaterialTable& mat, const Box& box, const NearestImage& image, double dt,
                  GasAt&& gas_at, const Lists& lists, double skin, Built&& built) {
@@ -493,108 +571,129 @@ class Engine<Transfer<Ms...>> {
     const double reach = cutoff(rmax);
     refresh_near_list(p, box, lists, skin, reach);
     built();
-    std::vector<Carried> frozen_next;
-    const auto& T = p.template get<field::Temperature>();
-    std::apply([n](auto&... v) { (v.assign(n, {}), ...); }, nb_);
     const auto& nl = near_.list;
     const double reach2 = reach * reach;
     const std::size_t rows = std::min(rows_, nl.offset.empty() ? 0 : nl.offset.size() - 1);
-    for (std::size_t i = 0; i < rows; ++i) {
-      const Vec3 xi = p.x[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-        const std::uint32_t j = nl.partner[k];
-        const Vec3 d = image(p.x[j] - xi);
-        const double d2 = norm2(d);
-        if (d2 >= reach2) continue;  // most of the list: no square root for them
-        const double dist = std::sqrt(d2), rj = p.radius[j];
-        if constexpr (has_contact)
-          if (frozen && p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0 && dist < ri + rj) {
-            PairView q = view(p, mat, i, j, d, dist, dt);
-            std::array<double, n_pair> g{};
-            Carried c{pair_key(p.id[i], p.id[j]), {}};
-            if constexpr (has_contact_history) {
-              auto it = std::lower_bound(frozen_hist_.begin(), frozen_hist_.end(), c.key,
-                                         [](const Carried& a, std::uint64_t kk) { return a.key < kk; });
-              if (it != frozen_hist_.end() && it->key == c.key) c.h = it->h;
-            }
-            run_contact(q, g, c.h);
-            if constexpr (has_contact_history)
-              if (!detail::all_zero(c.h)) frozen_next.push_back(c);
-            push_pair(i, j, g);
+    const int T = team(n);
+    near_chunks_.resize(static_cast<std::size_t>(T));
+    if constexpr (n_env > 0) dist_.resize(nl.partner.size());
+    over_ranges(rows, T, [&](std::size_t lo, std::size_t hi, std::size_t t) {
+      Chunk& out = near_chunks_[t];
+      out.clear();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const Vec3 xi = p.x[i];
+        const double ri = p.radius[i];
+        for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+          const std::uint32_t j = nl.partner[k];
+          const Vec3 d = image(p.x[j] - xi);
+          const double d2 = norm2(d);
+          if (d2 >= reach2) {  // most of the list: no square root for them
+            if constexpr (n_env > 0) dist_[k] = std::numeric_limits<double>::infinity();
+            continue;
           }
-        for_each_mechanism([&]<std::size_t I>() {
-          using M = mech<I>;
-          if constexpr (is<M, term::environment>)
-            if (dist < M::reach(ri, rj)) M::neighbours(dist, ri, rj, T[i], T[j], nb<I>()[i], nb<I>()[j]);
-        });
-        if constexpr (policy_type::template has_term<term::near>) {
-          std::array<double, n_pair> g{};
-          bool any = false;
-          PairView q{};
-          for_each_mechanism([&]<std::size_t I>() {
-            using M = mech<I>;
-            if constexpr (is<M, term::near>) {
-              if (!(dist < M::reach(ri, rj))) return;
-              if (!any) {
-                q = view(p, mat, i, j, d, dist, dt);
-                q.gas = gas_at(0.5 * (xi + xi + d));
-                q.k_f = gas_conductivity_;
-                any = true;
+          const double dist = std::sqrt(d2), rj = p.radius[j];
+          if constexpr (n_env > 0) dist_[k] = dist;
+          if constexpr (has_contact)
+            if (frozen && p.inv_mass[i] == 0.0 && p.inv_mass[j] == 0.0 && dist < ri + rj) {
+              PairView q = view<true>(p, mat, i, j, d, dist, dt);
+              std::array<double, n_pair> g{};
+              Carried c{pair_key(p.id[i], p.id[j]), {}};
+              if constexpr (has_contact_history) {
+                auto it = std::lower_bound(frozen_hist_.begin(), frozen_hist_.end(), c.key,
+                                           [](const Carried& a, std::uint64_t kk) { return a.key < kk; });
+                if (it != frozen_hist_.end() && it->key == c.key) c.h = it->h;
               }
-              g[pair_slot[I]] = h_.template get<M>().near(q);
+              run_contact(q, g, c.h);
+              if constexpr (has_contact_history)
+                if (!detail::all_zero(c.h)) out.frozen.push_back(c);
+              out.push(i, j, g);
             }
-          });
-          if (any) push_pair(i, j, g);
+          if constexpr (policy_type::template has_term<term::near>) {
+            std::array<double, n_pair> g{};
+            bool any = false;
+            PairView q{};
+            for_each_mechanism([&]<std::size_t I>() {
+              using M = mech<I>;
+              if constexpr (is<M, term::near>) {
+                if (!(dist < M::reach(ri, rj))) return;
+                if (!any) {
+                  q = view<false>(p, mat, i, j, d, dist, dt);
+                  q.gas = gas_at(0.5 * (xi + xi + d));
+                  q.k_f = gas_conductivity_;
+                  any = true;
+                }
+                g[pair_slot[I]] = h_.template get<M>().near(q);
+              }
+            });
+            if (any) out.push(i, j, g);
+          }
         }
       }
-    }
+    });
+    std::vector<Carried> frozen_next;
+    for (const Chunk& c : near_chunks_) frozen_next.insert(frozen_next.end(), c.frozen.begin(), c.frozen.end());
     std::sort(frozen_next.begin(), frozen_next.end(), [](const Carried& a, const Carried& b) { return a.key < b.key; });
     frozen_hist_ = std::move(frozen_next);
+    join(near_chunks_);
     if constexpr (n_env > 0) {
+      const auto& Tp = p.template get<field::Temperature>();
       env_G_.assign(n_env * rows_, 0.0);
       env_T_.assign(n_env * rows_, 0.0);
-      for (std::size_t i = 0; i < rows_; ++i) {
-        const GasView g = gas_at(p.x[i]);
-        for_each_mechanism([&]<std::size_t I>() {
-          using M = mech<I>;
-          if constexpr (is<M, term::environment>) {
-            const auto ex = h_.template get<M>().environment(nb<I>()[i], g, mat[p.material[i]], p.radius[i], T[i]);
-            diag_[i] += ex.G;
-            rhs_[i] += ex.G * ex.T;
-            env_G_[env_slot[I] * rows_ + i] = ex.G;
-            env_T_[env_slot[I] * rows_ + i] = ex.T;
-          }
-        });
-      }
+      over_ranges(rows_, T, [&](std::size_t lo, std::size_t hi, std::size_t) {
+        for (std::size_t i = lo; i < hi; ++i) {
+          const double ri = p.radius[i];
+          const GasView g = gas_at(p.x[i]);
+          const bool listed = i < rows;
+          for_each_mechanism([&]<std::size_t I>() {
+            using M = mech<I>;
+            if constexpr (is<M, term::environment>) {
+              typename M::Neighbourhood nb{};
+              if (listed) {
+                for (std::uint32_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k)  // its own pairs
+                  M::neighbour(dist_[k], ri, p.radius[nl.partner[k]], Tp[nl.partner[k]], nb);
+                for (std::uint32_t r = nl.rev_offset[i]; r < nl.rev_offset[i + 1]; ++r) {  // those it is partner of
+                  const std::uint32_t k = nl.rev_pair[r], o = nl.owner[k];
+                  M::neighbour(dist_[k], ri, p.radius[o], Tp[o], nb);
+                }
+              }
+              const auto ex = h_.template get<M>().environment(nb, g, mat[p.material[i]], ri, Tp[i]);
+              diag_[i] += ex.G;
+              rhs_[i] += ex.G * ex.T;
+              env_G_[env_slot[I] * rows_ + i] = ex.G;
+              env_T_[env_slot[I] * rows_ + i] = ex.T;
+            }
+          });
+        }
+      });
     }
   }
 
-  /// The environment mechanism I's neighbourhoods, one per slot.
-  template <std::size_t I>
-  auto& nb() {
-    return std::get<static_cast<std::size_t>(env_slot[I])>(nb_);
-  }
-
-  /// The near list, rebuilt with the DEM's list or once a particle moved half a skin since.
+  /// The near list, rebuilt when the slots changed (sorting, adds, removals, a domain's ghosts)
+  /// or a particle moved half the skin since its own build, not at every build of the DEM's list:
+  /// a build is a cell search out to the reach plus the skin (4.2 radii with radiation), and on
+  /// the settled slot bed rebuilding with the DEM's list cost 60-120 ns per particle and update at
+  /// interval 10, against 3-5 now.
   template <class P, class Lists>
-  void refresh_near_list(const P& p, const Box& box, const Lists& lists, double skin, double reach) {
+  void refresh_near_list(const P& p, const Box& box, const Lists&, double skin, double reach) {
     const std::size_t n = p.size();
-    bool again = !near_.valid || near_.dem_builds != lists.builds() || near_.list.build_positions().size() != n;
+    const double near_skin = skin;
+    bool again = !near_.valid || near_rows_ != rows_ || near_ids_.size() != n || near_.list.build_positions().size() != n ||
+                 !std::equal(near_ids_.begin(), near_ids_.end(), p.id.begin());
     if (!again) {
       const NearestImage image(box);
       const auto& xb = near_.list.build_positions();
       double worst = 0.0;
       for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, norm2(image(p.x[i] - xb[i])));
-      again = worst > 0.25 * skin * skin;
+      again = worst > 0.25 * near_skin * near_skin;
     }
     if (!again) return;
     half_reach_.assign(n, 0.5 * reach);
     ones_.assign(n, 1.0);  // frozen particles too: their near terms are kept
-    grid_.build(box, p.x, std::max(reach + skin, 1e-12));
-    near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, skin, rows_);
+    grid_.build(box, p.x, std::max(reach + near_skin, 1e-12));
+    near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, near_skin, rows_);
+    near_ids_.assign(p.id.begin(), p.id.end());
+    near_rows_ = rows_;
     near_.valid = true;
-    near_.dem_builds = lists.builds();
     ++near_builds_;
   }
 
@@ -843,17 +942,6 @@ class Engine<Transfer<Ms...>> {
     return (a << 32) ^ b;
   }
 
-  template <class M>
-  struct nb_tuple {
-    using type = std::tuple<>;
-  };
-  template <class M>
-    requires is<M, term::environment>
-  struct nb_tuple<M> {
-    using type = std::tuple<std::vector<typename M::Neighbourhood>>;
-  };
-  using nb_storage = decltype(std::tuple_cat(std::declval<typename nb_tuple<Ms>::type>()...));
-
   policy_type h_;
   Settings s_;
   int threads_ = 0;
@@ -879,7 +967,10 @@ class Engine<Transfer<Ms...>> {
   CellGrid grid_;
   Walls no_walls_;
   std::vector<double> half_reach_, ones_;
-  nb_storage nb_;
+  std::vector<std::uint64_t> near_ids_;  ///< the slots' ids at the near list's build
+  std::size_t near_rows_ = 0;            ///< and the rows it kept (a domain's owned particles)
+  std::vector<Chunk> contact_chunks_, near_chunks_;
+  std::vector<double> dist_;  ///< per near pair: its centre distance this update, inf beyond the reach
   // one update's terms: the conducting pairs (G per pair mechanism, and their sum), the
   // environment's and the walls'
   std::vector<std::uint32_t> pi_, pj_;

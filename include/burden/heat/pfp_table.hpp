@@ -7,7 +7,7 @@
 // and one gas (lambda = k_f (1/k_i + 1/k_j) fixed) I depends on (h, eps) alone, h in [-0.1, 0.5]
 // (h = H/R clamped at detail::pfp::h_min below; G = 0 for 2H > R, exactly as the closed form
 // decides it) and eps in [0, 1]. PfpTable(lambda) tabulates that I with the closed form
-// (ParticleFluidParticle, the one copy of the physics) and interpolates it.
+// (pfp_closed_form, the one copy of the physics) and interpolates it.
 //
 // Layout and why:
 // - Two patches meeting at h = 0, where the closed form changes branch (the solid-only annulus
@@ -32,7 +32,7 @@
 // Cost: about 20 ns a pair against the closed form's 85-90 ns on the development machine
 // (bench/heat.cpp, docs/model.md): 4 to 4.5 times faster, of which the bicubic's 16 loads and
 // 40 flops are 12-14 ns. lambda in (0, 2] is accepted; lambda > 2 (particles conducting worse than
-// the gas, where the closed form falls back to quadrature) is refused: use ParticleFluidParticle.
+// the gas, where the closed form falls back to quadrature) is refused: use the closed form.
 // Deep overlap: beyond H = -R/10 the table returns I at h = -0.1 with x_c = sqrt(0.1), like the
 // closed form given that pair's r_c; the closed form given the Hertz r_c of the real, deeper
 // overlap (x_c = sqrt(-H/R)) would differ there, far outside a DEM's range.
@@ -48,7 +48,7 @@
 
 #include "../core/error.hpp"
 #include "../core/vec3.hpp"  // BURDEN_INLINE
-#include "pfp.hpp"
+#include "pfp_kernel.hpp"
 
 namespace burden::heat {
 
@@ -230,13 +230,12 @@ class PfpTable {
     const int nu = static_cast<int>(hs.size()), nq = eps_cells + 1;
     const std::size_t n = static_cast<std::size_t>(nu) * nq;
     std::vector<double> f(n), fu(n), fq(n), fuq(n);
-    const ParticleFluidParticle law;
     for (int j = 0; j < nq; ++j) {
       const double q = static_cast<double>(j) / eps_cells;
       const double eps = 1.0 - q * std::sqrt(q);  // (1 - eps)^(2/3) = q
       for (int i = 0; i < nu; ++i) {
         const double h = hs[i];
-        f[j * nu + i] = law.conductance({1.0, h, h < 0.0 ? std::sqrt(-h) : 0.0, eps, 2.0, 2.0, lambda_}) / lambda_;
+        f[j * nu + i] = pfp_closed_form({1.0, h, h < 0.0 ? std::sqrt(-h) : 0.0, eps, 2.0, 2.0, lambda_}) / lambda_;
       }
     }
     using detail::pfp_table::differentiate;

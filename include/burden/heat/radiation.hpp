@@ -62,10 +62,12 @@ struct Radiation {
     double T_sum = 0.0;
     int count = 0;
   };
-  static void neighbours(double dist, double ri, double rj, double Ti, double Tj, Neighbourhood& ni,
-                         Neighbourhood& nj) noexcept {
-    if (dist < radius(2.0 * ri)) { ni.T_sum += Tj; ++ni.count; }
-    if (dist < radius(2.0 * rj)) { nj.T_sum += Ti; ++nj.count; }
+  /// One neighbour at `dist` of a particle of radius r_self: in its neighbourhood within 2 d_p.
+  static void neighbour(double dist, double r_self, double /*r_other*/, double T_other, Neighbourhood& n) noexcept {
+    if (dist < radius(2.0 * r_self)) {
+      n.T_sum += T_other;
+      ++n.count;
+    }
   }
   /// The conductance to the environment and the environment's temperature.
   struct Exchange {

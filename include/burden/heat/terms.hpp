@@ -22,8 +22,10 @@
 //                      update whenever the materials or the gas conductivity changed.
 //   term::environment  a conductance from each particle to a local environment temperature built
 //                      from its neighbours closer than `reach(r_i, r_j)`: a `Neighbourhood`
-//                      accumulator, `neighbours(dist, r_i, r_j, T_i, T_j, n_i, n_j)` per near pair,
-//                      and `Exchange environment(n_i, GasView, Material, r_i, T_i) const`.
+//                      accumulator, `neighbour(dist, r_self, r_other, T_other, n_self)` for each
+//                      neighbour (its own pairs first, then those it is the partner of: a fixed
+//                      order, whatever the threads), and
+//                      `Exchange environment(n_i, GasView, Material, r_i, T_i) const`.
 //   term::wall         a conductance between a particle and a wall of the DEM's wall list:
 //                      `double wall(r_i, overlap, k_i, k_wall) const`.
 //
@@ -68,7 +70,8 @@ struct PairView {
   double ri, rj;          ///< radii, m
   double dist;            ///< centre distance, m
   double overlap;         ///< ri + rj - dist, m (> 0 touching)
-  double r_eff;           ///< ri rj/(ri + rj), m
+  double R;               ///< the pair's equal-sphere radius 2 ri rj/(ri + rj), m
+  double r_eff;           ///< ri rj/(ri + rj) = R/2, m
   double contact_radius;  ///< Hertz sqrt(r_eff overlap) when touching, else 0, m
   Vec3 d;                 ///< x_j - x_i (nearest image), m
   Vec3 vi, vj;            ///< velocities, m/s
