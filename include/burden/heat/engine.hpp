@@ -441,7 +441,7 @@ class Engine<Transfer<Ms...>> {
 #pragma omp parallel num_threads(threads)
       {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
-        const auto T = static_cast<std::size_t>(omp_get_num_threads());
+        const auto T = static_cast<std::size_t>(omp_get_num_threads());  // may be fewer than asked
         body(rows * t / T, rows * (t + 1) / T, t);
       }
       return;
@@ -522,9 +522,9 @@ class Engine<Transfer<Ms...>> {
     const std::size_t rows = std::min(rows_, lists.offset.empty() ? 0 : lists.offset.size() - 1);
     const int T = team(p.size());
     contact_chunks_.resize(static_cast<std::size_t>(T));
+    for (Chunk& c : contact_chunks_) c.clear();  // a team smaller than asked leaves some unused
     over_ranges(rows, T, [&](std::size_t lo, std::size_t hi, std::size_t t) {
       Chunk& out = contact_chunks_[t];
-      out.clear();
       for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = p.x[i];
         const double ri = p.radius[i];
@@ -576,10 +576,10 @@ class Engine<Transfer<Ms...>> {
     const std::size_t rows = std::min(rows_, nl.offset.empty() ? 0 : nl.offset.size() - 1);
     const int T = team(n);
     near_chunks_.resize(static_cast<std::size_t>(T));
+    for (Chunk& c : near_chunks_) c.clear();  // a team smaller than asked leaves some unused
     if constexpr (n_env > 0) dist_.resize(nl.partner.size());
     over_ranges(rows, T, [&](std::size_t lo, std::size_t hi, std::size_t t) {
       Chunk& out = near_chunks_[t];
-      out.clear();
       for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = p.x[i];
         const double ri = p.radius[i];
