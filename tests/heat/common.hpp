@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Shared helpers for the heat tests: a classical RK4 step and the thesis's materials (Table 5.1).
+// Shared helpers for the heat tests: a classical RK4 step, the thesis's materials (Table 5.1) and
+// a one-material table for the solver tests.
 #pragma once
+#include <burden/core/material.hpp>
 #include <burden/heat/heat.hpp>
 
 #include <array>
@@ -26,6 +28,19 @@ std::array<double, N> rk4(const std::array<double, N>& y, double dt, const F& f)
   std::array<double, N> r{};
   for (std::size_t k = 0; k < N; ++k) r[k] = y[k] + dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k]);
   return r;
+}
+
+/// One material of the given density (kg/m^3), heat capacity (J/(kg K)), conductivity (W/(m K))
+/// and Young's modulus (Pa).
+inline burden::MaterialTable one_material(double density, double cp, double k, double E = 1e7) {
+  burden::Material m;
+  m.density = density;
+  m.heat_capacity = cp;
+  m.conductivity = k;
+  m.youngs_modulus = E;
+  burden::MaterialTable t;
+  t.add(m);
+  return t;
 }
 
 /// A sphere's mass, kg.

@@ -4,6 +4,8 @@
 // build moment does not change a digit; the heat is booked by mechanism.
 #include <catch2/catch.hpp>
 
+#include "common.hpp"
+
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 
@@ -14,19 +16,9 @@
 #include <vector>
 
 using namespace burden;
+using heat_test::one_material;
 
 namespace {
-
-MaterialTable one_material(double density, double cp, double k, double E = 1e7) {
-  Material m;
-  m.density = density;
-  m.heat_capacity = cp;
-  m.conductivity = k;
-  m.youngs_modulus = E;
-  MaterialTable t;
-  t.add(m);
-  return t;
-}
 
 /// A contact mechanism of the test's own: a fixed conductance per contact.
 struct FixedContact {

@@ -3,25 +3,17 @@
 // one collision, radiative cooling, a heated bed's energy balance, and the stiff cases.
 #include <catch2/catch.hpp>
 
+#include "common.hpp"
+
 #include <burden/burden.hpp>
 
 #include <cmath>
 #include <numbers>
 
 using namespace burden;
+using heat_test::one_material;
 
 namespace {
-
-MaterialTable one_material(double density, double cp, double k, double E = 1e7) {
-  Material m;
-  m.density = density;
-  m.heat_capacity = cp;
-  m.conductivity = k;
-  m.youngs_modulus = E;
-  MaterialTable t;
-  t.add(m);
-  return t;
-}
 
 double volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
