@@ -26,6 +26,11 @@ burden_bench(bench_checkpoint checkpoint.cpp)
 # hand and its outputs committed (docs/accuracy.md, include/burden/analysis/accuracy_table.hpp).
 add_executable(bench_accuracy accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE burden::burden burden_project_options)
+find_package(CLI11 CONFIG QUIET)
+if(TARGET CLI11::CLI11)  # the slot_thesis case builds rs_slot's scene from examples/rs_slot_setup.hpp
+  target_link_libraries(bench_accuracy PRIVATE CLI11::CLI11)
+  target_compile_definitions(bench_accuracy PRIVATE BURDEN_ACCURACY_WITH_RS_SLOT=1)
+endif()
 if(BURDEN_BUILD_TESTS)
   add_test(NAME "bench: accuracy quick"
            COMMAND bench_accuracy --quick --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)

@@ -26,11 +26,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,11 +41,16 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
 #include "../tests/contact/impact.hpp"
 #include "../tests/scenes/slot_bed.hpp"
+#include "bed_cache.hpp"
+#if BURDEN_ACCURACY_WITH_RS_SLOT
+#include "../examples/rs_slot_setup.hpp"
+#endif
 
 namespace {
 
@@ -54,16 +61,19 @@ using namespace burden;
 /// Wall and CPU time of one run.
 class Clock {
  public:
-  Clock() : w0_(std::chrono::steady_clock::now()), c0_(cpu()) {}
+  /// process: the CPU time of the whole process; thread: of the calling thread (runs side by side).
+  enum Scope { process, thread };
+  explicit Clock(Scope scope = process) : scope_(scope), w0_(std::chrono::steady_clock::now()), c0_(cpu()) {}
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - w0_).count(); }
   double cpu_s() const { return cpu() - c0_; }
 
  private:
-  static double cpu() {
+  double cpu() const {
     timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    clock_gettime(scope_ == thread ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
   }
+  Scope scope_;
   std::chrono::steady_clock::time_point w0_;
   double c0_;
 };
@@ -84,7 +94,10 @@ struct Options {
   std::string out = "accuracy_out";
   std::string table;  ///< path of the generated header, empty: none
   std::string reuse;  ///< folder of an earlier run: the cases not run now are read from its CSVs
-  std::vector<std::string> cases{"hertz", "bed", "ergun", "heat", "slot"};
+  std::vector<std::string> cases{"hertz", "bed", "ergun", "heat", "slot"};  ///< slot_thesis only when named
+  int jobs = 1;                 ///< slot_thesis: runs side by side, one thread each
+  std::string bed = "slot_bed_25000.bin";  ///< slot_thesis: the settled bed's cache (bench/bed_cache.hpp)
+  double thesis_slot_time = 10;  ///< slot_thesis: s of discharge per run (fields averaged after 2 s)
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -108,19 +121,29 @@ Options parse(int argc, char** argv) {
     else if (a == "--table") o.table = value(k);
     else if (a == "--cases") o.cases = split(value(k));
     else if (a == "--reuse") o.reuse = value(k);
+    else if (a == "--jobs") o.jobs = std::stoi(value(k));
+    else if (a == "--bed") o.bed = value(k);
+    else if (a == "--thesis-slot-time") o.thesis_slot_time = std::stod(value(k));
     else if (a == "--help" || a == "-h") {
-      std::cout << "bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot] [--reuse DIR]\n"
+      std::cout << "bench_accuracy [--quick] [--out DIR] [--table PATH] [--cases hertz,bed,ergun,heat,slot,slot_thesis]\n"
+                   "               [--reuse DIR] [--jobs N] [--bed PATH] [--thesis-slot-time S]\n"
                    "  error against run time of the validation cases over sweeps of dt, coupling and thermal\n"
                    "  interval and gas cell size; --quick: the CI cut (< 60 s); --table: write the generated\n"
                    "  lookup header (include/burden/analysis/accuracy_table.hpp); --reuse: the cases not run\n"
-                   "  are read from an earlier run's CSVs in DIR (tables and plots then cover all)\n";
+                   "  are read from an earlier run's CSVs in DIR (tables and plots then cover all);\n"
+                   "  slot_thesis (only when named, no quick mode): rs_slot --preset thesis's scene from the\n"
+                   "  settled 25,000-sphere bed (--bed, poured and cached when absent), dt 7.5e-5 .. 4.7e-4 s\n"
+                   "  and the coupling interval, --thesis-slot-time s per run (10), --jobs runs at a time\n";
       std::exit(0);
     } else
       throw std::invalid_argument("bench_accuracy: unknown argument '" + a + "' (see --help)");
   }
   for (const auto& c : o.cases)
-    if (c != "hertz" && c != "bed" && c != "ergun" && c != "heat" && c != "slot")
-      throw std::invalid_argument("bench_accuracy: unknown case '" + c + "'; allowed: hertz, bed, ergun, heat, slot");
+    if (c != "hertz" && c != "bed" && c != "ergun" && c != "heat" && c != "slot" && c != "slot_thesis")
+      throw std::invalid_argument("bench_accuracy: unknown case '" + c +
+                                  "'; allowed: hertz, bed, ergun, heat, slot, slot_thesis");
+  if (o.jobs < 1 || o.jobs > 64) throw std::invalid_argument("bench_accuracy: --jobs must be in [1, 64]");
+  if (!(o.thesis_slot_time > 2.0)) throw std::invalid_argument("bench_accuracy: --thesis-slot-time must be > 2 s");
   if (o.cases.empty()) throw std::invalid_argument("bench_accuracy: --cases is empty");
   if (!o.reuse.empty() && !std::filesystem::is_directory(o.reuse))
     throw std::invalid_argument("bench_accuracy: --reuse '" + o.reuse + "' is not a folder");
@@ -692,8 +715,26 @@ struct SlotResult {
   std::vector<double> cell_mass;
   std::vector<double> profile;     ///< mass-weighted mean v_y per column (the descent profile), m/s
   double discharged = 0;           ///< kg
+  double pressure_drop = 0;        ///< Pa, inlets' height to the mesh's top, mid-slot, time-averaged
   double wall_s = 0, cpu_s = 0, particle_steps = 0;
 };
+
+/// The averaged velocity field of `field`, its cells' masses and its descent profile, into `out`.
+void take_fields(SlotResult& out, const analysis::SlabField& field) {
+  out.velocity = field.velocities();
+  for (std::size_t c = 0; c < field.size(); ++c) out.cell_mass.push_back(field.mass(c));
+  for (int i = 0; i < field.nx(); ++i) {
+    double m = 0, mv = 0;
+    for (int j = 0; j < field.ny(); ++j) {
+      const std::size_t c = field.index(i, j);
+      if (field.mass(c) > 0 && std::isfinite(out.velocity[c].y)) {
+        m += field.mass(c);
+        mv += field.mass(c) * out.velocity[c].y;
+      }
+    }
+    out.profile.push_back(m > 0 ? mv / m : 0.0);
+  }
+}
 
 /// One run from the settled bed at the given settings: the study's pieces (slot_study.hpp) put
 /// together here rather than through SlotStudy, because the transplanted bed's resting overlaps
@@ -742,19 +783,7 @@ SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupl
       out.T_mean.push_back(analysis::mean_temperature(s.particles()));
     }
   }
-  out.velocity = field.velocities();
-  for (std::size_t c = 0; c < field.size(); ++c) out.cell_mass.push_back(field.mass(c));
-  for (int i = 0; i < field.nx(); ++i) {
-    double m = 0, mv = 0;
-    for (int j = 0; j < field.ny(); ++j) {
-      const std::size_t c = field.index(i, j);
-      if (field.mass(c) > 0 && std::isfinite(out.velocity[c].y)) {
-        m += field.mass(c);
-        mv += field.mass(c) * out.velocity[c].y;
-      }
-    }
-    out.profile.push_back(m > 0 ? mv / m : 0.0);
-  }
+  take_fields(out, field);
   out.discharged = screws.discharged_mass();
   out.wall_s = clock.wall();
   out.cpu_s = clock.cpu_s();
@@ -766,7 +795,9 @@ SlotResult run_slot(const SlotSpec& sp, const Settled& bed, double dt, int coupl
 /// temperature curves' largest difference over the reference's rise; the discharged mass's
 /// relative difference; the descent profiles' (v_y per column, averaged over the height) L2
 /// difference over the reference's norm, less noisy than the cell field.
-std::array<double, 4> slot_errors(const SlotResult& a, const SlotResult& ref) {
+/// The velocity fields' mass-weighted L2 difference over the reference's norm (cells both filled),
+/// and the descent profiles' L2 difference over the reference's.
+std::array<double, 2> field_errors(const SlotResult& a, const SlotResult& ref) {
   double num = 0, den = 0;
   for (std::size_t c = 0; c < ref.velocity.size(); ++c) {
     const Vec3 u = a.velocity[c], v = ref.velocity[c];
@@ -775,17 +806,21 @@ std::array<double, 4> slot_errors(const SlotResult& a, const SlotResult& ref) {
     num += w * ((u.x - v.x) * (u.x - v.x) + (u.y - v.y) * (u.y - v.y));
     den += w * (v.x * v.x + v.y * v.y);
   }
-  double dT = 0;
-  const std::size_t n = std::min(a.T_mean.size(), ref.T_mean.size());
-  for (std::size_t k = 0; k < n; ++k) dT = std::max(dT, std::abs(a.T_mean[k] - ref.T_mean[k]));
-  const double rise = std::abs(ref.T_mean[n - 1] - ref.T_mean[0]);
   double pn = 0, pd = 0;
   for (std::size_t i = 0; i < ref.profile.size(); ++i) {
     pn += (a.profile[i] - ref.profile[i]) * (a.profile[i] - ref.profile[i]);
     pd += ref.profile[i] * ref.profile[i];
   }
-  return {std::sqrt(num / std::max(den, 1e-300)), dT / std::max(rise, 1e-300),
-          rel(a.discharged, std::max(ref.discharged, 1e-300)), std::sqrt(pn / std::max(pd, 1e-300))};
+  return {std::sqrt(num / std::max(den, 1e-300)), std::sqrt(pn / std::max(pd, 1e-300))};
+}
+
+std::array<double, 4> slot_errors(const SlotResult& a, const SlotResult& ref) {
+  const auto fe = field_errors(a, ref);
+  double dT = 0;
+  const std::size_t n = std::min(a.T_mean.size(), ref.T_mean.size());
+  for (std::size_t k = 0; k < n; ++k) dT = std::max(dT, std::abs(a.T_mean[k] - ref.T_mean[k]));
+  const double rise = std::abs(ref.T_mean[n - 1] - ref.T_mean[0]);
+  return {fe[0], dT / std::max(rise, 1e-300), rel(a.discharged, std::max(ref.discharged, 1e-300)), fe[1]};
 }
 
 std::vector<Row> slot_case(const Options& o) {
@@ -858,6 +893,156 @@ std::vector<Row> slot_case(const Options& o) {
   }
   return rows;
 }
+
+// ---------------------------------------------------------------- 6. the chapter-4 slot at thesis scale
+
+#if BURDEN_ACCURACY_WITH_RS_SLOT
+/// rs_slot --preset thesis's scene (examples/rs_slot_setup.hpp: its options, study settings and
+/// materials, so the two cannot drift apart): 25,000 spheres of Table 4.1 in the 3.0 m x 6.6 m
+/// slot, Di Felice drag on the 20 x 44 gas mesh, the inlets at 4 m/s opened at the discharge's
+/// start, 36.14 kg/s through the screws, charging on the surface. Every run starts from the
+/// benchmarks' settled bed (bench/bed_cache.hpp, the same geometry; poured once and cached as
+/// slot_bed_25000.bin in the working folder, or --bed), positions carried over, at rest.
+struct ThesisSlotPoint {
+  std::string parameter, setting;
+  double dt = 7.5e-5;
+  int coupling = 50;
+  double value = 0;  ///< the table's knob value (dt / t_R, or the coupling interval at 7.5e-5 s)
+  int reference = -1;  ///< index of the point it is measured against; -1: it is a reference
+};
+
+SlotResult run_thesis_slot(const bench::Bed& bed, double dt, int coupling, double duration, double skip) {
+  Clock clock(Clock::thread);
+  rs_slot_setup::Options o;
+  o.preset = "thesis";
+  o.dt = dt;
+  o.coupling_interval = coupling;
+  o.threads = 1;
+  o.budget.target = 0;  // these settings exactly: the study measures what the budget reads
+  rs_slot_setup::apply_preset(o);
+  scenes::SlotStudySettings ss = rs_slot_setup::study_settings(o);
+  ss.inlets.start_time = 0;  // the gas on from the discharge's start, as rs_slot opens it
+  const auto& g = ss.geometry;
+  Settings set = scenes::detail::study_solver_settings(ss);
+  set.max_initial_overlap = 0.5;  // the settled bed is the same law's equilibrium: up to 0.26 R at its foot
+  using S = Solver<rs_slot_setup::SlotGas<>>;
+  S s(rs_slot_setup::materials(o), g.walls(), set, scenes::detail::study_coupling<S::coupling_type>(ss, set));
+  scenes::ScrewDischarge screws(g, ss.discharge_rate, ss.along_screw);
+  scenes::TopCharger<scenes::UniformMix> charger(g, ss.seed + 1);
+  for (std::size_t i = 0; i < bed.x.size(); ++i) s.add_particle({bed.x[i], bed.r[i], 0, {0, 0, 0}});
+  s.prepare();
+  analysis::SlabField field(ss.mesh_cells_x, ss.mesh_cells_y, {0, 0, 0}, {g.width, g.height, g.depth});
+  const auto steps = static_cast<std::uint64_t>(std::llround(duration / dt));
+  const auto from = static_cast<std::uint64_t>(std::llround(skip / dt));
+  const auto sample = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(0.05 / dt)));
+  const auto& mg = s.gas().grid();
+  const auto lo = mg.cell_of({0.5 * g.width, o.inlet_height, 0}), hi = mg.cell_of({0.5 * g.width, g.height, 0});
+  SlotResult out;
+  double dp = 0;
+  int dp_samples = 0;
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    s.step();
+    const auto removed = screws.apply(s);
+    charger.apply(s, removed, [](std::uint64_t, const scenes::Removed&) {});
+    out.particle_steps += double(s.size());
+    if (k > from && k % sample == 0) {
+      field.add(s.particles());
+      const auto& p = s.gas().pressure();
+      dp += p[mg.index(lo[0], lo[1])] - p[mg.index(hi[0], hi[1])];
+      ++dp_samples;
+    }
+  }
+  take_fields(out, field);
+  out.discharged = screws.discharged_mass();
+  out.pressure_drop = dp / std::max(1, dp_samples);
+  out.wall_s = clock.wall();
+  out.cpu_s = clock.cpu_s();
+  return out;
+}
+
+std::vector<Row> slot_thesis_case(const Options& o) {
+  const double base_dt = 7.5e-5;  // Table 4.1
+  const double tR = rayleigh_time(scenes::thesis_burden_material(), 0.03);
+  // the gas steps every 3.75 ms (the thesis's 50 x 7.5e-5 s) along the dt sweep, so that it
+  // measures the DEM step alone; the coupling sweep at 3.75e-4 s, with its value given as the
+  // coupling interval of equal gas step at 7.5e-5 s (analysis::error_estimate's convention)
+  std::vector<ThesisSlotPoint> pts;
+  auto add = [&](std::string parameter, double dt, int coupling, double value, int ref, std::string words) {
+    pts.push_back({std::move(parameter), std::move(words), dt, coupling, value, ref});
+    return static_cast<int>(pts.size()) - 1;
+  };
+  auto label = [](double dt, int c) {
+    std::ostringstream w;
+    w << "dt " << dt << " s, gas every " << c << " (" << 1e3 * c * dt << " ms)";
+    return w.str();
+  };
+  if (o.quick) throw std::invalid_argument("bench_accuracy: case slot_thesis has no quick mode (it is run by hand)");
+  const std::vector<std::pair<double, int>> dts{{7.5e-5, 50}, {1.5e-4, 25}, {2.5e-4, 15}, {3.75e-4, 10}, {4.6875e-4, 8}};
+  const int ref = add("dt_fraction", dts[0].first, dts[0].second, dts[0].first / tR, -1, label(dts[0].first, dts[0].second));
+  add("floor", base_dt * (1 + 1e-6), 50, 0, ref, "dt 7.5e-5 s x (1 + 1e-6), gas every 50");
+  for (std::size_t k = 1; k < dts.size(); ++k)
+    add("dt_fraction", dts[k].first, dts[k].second, dts[k].first / tR, ref, label(dts[k].first, dts[k].second));
+  {
+    const double dt = 3.75e-4;
+    const int cref = add("coupling_interval", dt, 5, 5 * dt / base_dt, -1, label(dt, 5));
+    for (int c : {10, 20, 40}) add("coupling_interval", dt, c, c * dt / base_dt, cref, label(dt, c));
+  }
+  const double duration = o.thesis_slot_time, skip = 2.0;
+  const bench::BedSpec spec;  // 25,000 spheres, 3.0 m x 6.6 m
+  std::cout << "  slot_thesis: " << spec.count << " spheres from " << o.bed << ", " << pts.size() << " runs of " << duration
+            << " s of discharge (fields averaged after " << skip << " s), " << o.jobs << " at a time\n" << std::flush;
+  const bench::Bed bed = bench::settled_bed<slot_test::SlotDem>(spec, o.bed);
+  // the runs are independent: o.jobs of them at a time, each on one thread
+  std::vector<SlotResult> res(pts.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> failed(pts.size());
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < pts.size();) {
+      try {
+        res[k] = run_thesis_slot(bed, pts[k].dt, pts[k].coupling, duration, skip);
+        std::printf("  slot_thesis: %-40s done, %.0f s wall\n", pts[k].setting.c_str(), res[k].wall_s);
+        std::fflush(stdout);
+      } catch (...) {
+        failed[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> team;
+  for (int j = 0; j < std::max(1, o.jobs); ++j) team.emplace_back(worker);
+  for (auto& t : team) t.join();
+  for (auto& f : failed)
+    if (f) std::rethrow_exception(f);
+  std::vector<Row> rows;
+  const char* names[4] = {"velocity_field", "descent_profile", "discharged_mass", "pressure_drop"};
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const bool is_ref = pts[k].reference < 0;
+    const SlotResult& r = res[k];
+    const SlotResult& rf = is_ref ? r : res[static_cast<std::size_t>(pts[k].reference)];
+    const auto fe = field_errors(r, rf);
+    const double e[4] = {fe[0], fe[1], rel(r.discharged, std::max(rf.discharged, 1e-300)),
+                         rel(r.pressure_drop, rf.pressure_drop)};
+    const double measured[4] = {0, 0, r.discharged, r.pressure_drop}, reference[4] = {0, 0, rf.discharged, rf.pressure_drop};
+    for (int q = 0; q < 4; ++q) {
+      Row row;
+      row.scene = "slot_thesis";
+      row.quantity = names[q];
+      row.parameter = pts[k].parameter;
+      row.value = pts[k].value;
+      row.setting = pts[k].setting;
+      row.measured = measured[q];
+      row.reference = reference[q];
+      row.error = is_ref ? 0.0 : e[q];
+      row.wall_s = r.wall_s;
+      row.cpu_s = r.cpu_s;
+      row.particle_steps = r.particle_steps;
+      row.is_reference = is_ref;
+      say(row);
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+#endif
 
 // ---------------------------------------------------------------- outputs
 
@@ -1036,12 +1221,16 @@ void write_table(const std::string& path, const std::vector<Row>& rows, const Op
     << "// defaults: dt 7.5e-5 s, gas every 50 steps, heat every 50), and its relative deviation from the\n"
     << "// analytic answer or the sweep's finest run (error 0: that reference). parameter: dt_fraction (dt\n"
     << "// over the Rayleigh time), coupling_interval and thermal_interval (DEM steps), cell_size (gas cell\n"
-    << "// over d), or floor (a change that should not matter: another pour, dt x (1 + 1e-6)).\n"
+    << "// over d), or floor (a change that should not matter: another pour, dt x (1 + 1e-6)). The\n"
+    << "// slot_thesis scene's dt sweep keeps the gas step at 3.75 ms, and its coupling sweep ran at\n"
+    << "// dt 3.75e-4 s, its values the interval of equal gas step at accuracy_study_dt.\n"
     << "// Read through analysis/accuracy.hpp.\n"
     << "#pragma once\n\nnamespace burden::analysis {\n\n"
     << "struct AccuracyPoint {\n  const char* scene;\n  const char* quantity;\n  const char* parameter;\n"
     << "  double value;  ///< dt / t_R, DEM steps, or cell size / d\n  double error;  ///< relative\n};\n\n"
-    << "inline constexpr const char* accuracy_study_mode = \"" << (o.quick ? "quick" : "full") << "\";\n\n"
+    << "inline constexpr const char* accuracy_study_mode = \"" << (o.quick ? "quick" : "full") << "\";\n"
+    << "/// s: the time step the intervals' sweeps ran at (an interval's value is in steps of it)\n"
+    << "inline constexpr double accuracy_study_dt = 7.5e-5;\n\n"
     << "inline constexpr AccuracyPoint accuracy_points[] = {\n";
   char buf[256];
   for (const Row& r : rows) {
@@ -1089,6 +1278,12 @@ int main(int argc, char** argv) {
       return a;
     });
     run("slot", slot_case);
+#if BURDEN_ACCURACY_WITH_RS_SLOT
+    run("slot_thesis", slot_thesis_case);
+#else
+    if (std::find(o.cases.begin(), o.cases.end(), "slot_thesis") != o.cases.end())
+      throw std::invalid_argument("bench_accuracy: case slot_thesis needs CLI11 (examples/rs_slot_setup.hpp); not built");
+#endif
     std::vector<std::string> scenes;
     for (const Row& r : all)
       if (std::find(scenes.begin(), scenes.end(), r.scene) == scenes.end()) scenes.push_back(r.scene);

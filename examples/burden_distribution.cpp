@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
+    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "burden_distribution");
     apply_preset(o, {72.3, 24.1, 20.66}, 650.0, 5.0);
+    examples::record_error_budget(o.budget, o.run_options);
     if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
       std::cout << "burden_distribution: " << room << "\n";
     const scenes::CentralBand band{1, o.band_width, -1};

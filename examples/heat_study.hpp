@@ -26,6 +26,7 @@
 #include <burden/scenes/slot_study.hpp>
 
 #include "checkpoint_options.hpp"
+#include "error_budget_options.hpp"
 #include "slot_checks.hpp"
 
 #include <algorithm>
@@ -86,6 +87,7 @@ struct Options {
   double gas_density = 1.2, gas_viscosity = 1.8e-5, gas_conductivity = 0.0262, gas_heat_capacity = 1000;
   double gas_prandtl = 0.712;
   int coupling_interval = 50, heat_interval = 50;
+  examples::ErrorBudgetOption budget;  ///< --error-target: dt and the intervals chosen unless given
   int gas_iterations = 300;
   int threads = 0;
   std::uint64_t seed = 1;
@@ -218,6 +220,7 @@ inline void add_options(CLI::App& app, Options& o) {
       ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
   app.add_option("--heat-interval", o.heat_interval, "DEM steps per thermal update (must divide the coupling interval)")
       ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
+  examples::add_error_budget_option(app, o.budget, "the mean bed temperature's curve");
   app.add_option("--gas-tolerance", o.given.gas_tolerance,
                  "mass residual at which a gas solve has converged (default 1e-9; the ideal gas 1e-7: at rest its "
                  "solve stalls near 1.5e-8)")
@@ -246,6 +249,26 @@ inline scenes::SlotStudySettings study_settings(const Options& o);
 inline double bed_height(const Options& o);
 inline double default_headroom(const Options& o, double cloud = 2.8);
 inline double coal_volume_share(const Options& o);
+
+/// The smallest Rayleigh time of the burden's particles, s (ore and coal as the options give them).
+inline double rayleigh_time_of(const Options& o) {
+  const MaterialTable m = materials(o);
+  double t = std::numeric_limits<double>::infinity();
+  if (o.ore > 0) t = std::min(t, rayleigh_time(m[0], 0.5 * o.ore_diameter));
+  if (o.coal > 0) t = std::min(t, rayleigh_time(m[1], 0.5 * o.coal_diameter));
+  return t;
+}
+
+/// --error-target: dt, the coupling and the heat interval chosen for the mean bed temperature of
+/// the accuracy study's hot slot (docs/accuracy.md), those given by hand kept.
+inline void apply_error_budget(Options& o) {
+  analysis::Budget b;
+  b.scene = "slot";
+  b.quantities = {"mean_temperature"};
+  b.rayleigh_time = rayleigh_time_of(o);
+  b.thermal_divides_coupling = true;
+  examples::apply_error_budget(o.budget, b, o.named, o.dt, &o.coupling_interval, &o.heat_interval);
+}
 
 /// Presets. thesis: Table 6.1's 10,000 ore + 8,500 coal (chapter 5 gives no counts; its
 /// geometry and burden are chapter 6's) in the 3.0 m x 6.6 m slot (a bed about 3.3 m high), gas
@@ -296,6 +319,7 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
   o.snapshot_every = g.snapshot_every.value_or(thesis ? 100.0 : tiny ? 0.25 : 2.0);
   o.average_window = g.average_window.value_or(thesis ? 20.0 : tiny ? 0.2 : 1.0);
   o.gas_tolerance = g.gas_tolerance.value_or(o.gas_law == "ideal" ? 1e-7 : 1e-9);
+  apply_error_budget(o);
 
   // the ranges that depend on other options (each option's own range CLI11 checked)
   using examples::Setting;
@@ -1227,7 +1251,11 @@ inline std::string settings_summary(const Options& o, const std::string& program
     << "\n  hot gas " << o.inlet_temperature - kelvin << " C at " << o.inlet_velocity << " m/s from t = " << o.gas_start
     << " s (or when the bed has settled), burden and feed at " << o.start_temperature - kelvin << " C, cases end at t = "
     << o.end_time << " s; dt " << o.dt << " s, gas every " << o.coupling_interval << " steps, heat every "
-    << o.heat_interval << " steps\n";
+    << o.heat_interval << " steps"
+    << (o.budget.choice ? " (error budget " + io::format_number(100 * o.budget.target, 3) + " %: " +
+                              io::format_number(o.budget.choice->speedup, 3) + " times faster than the thesis's)"
+                        : std::string())
+    << "\n";
   return s.str();
 }
 
@@ -1263,7 +1291,8 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
       {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)}};
   values.insert(values.end(), extra.begin(), extra.end());
   examples::add_checkpoint_settings(values, o.checkpoints);
-  examples::print_settings(out, app, examples::checked_before_pour(program), values);
+  examples::print_settings(out, app, examples::checked_before_pour(program), values, o.budget.chosen());
+  if (o.budget.choice) out << o.budget.choice->str();
 }
 
 /// Label of rate k: "7.228 kg/s (thesis 18.07)" when the preset scaled the thesis's rate.
@@ -1357,14 +1386,15 @@ void write_burden_snapshot(const std::string& path, const S& solver, const scene
   io::write_png(path, render_burden(solver, g, title));
 }
 
-/// The summary's accuracy block: the settings, the run time, and the error the accuracy study
-/// (analysis/accuracy.hpp, docs/accuracy.md) gives these settings for the slot scene's mean bed
-/// temperature, solid velocity field and discharged mass.
+/// The summary's accuracy block: the error budget's choice (when on), the settings, the run time,
+/// and the error the accuracy study (analysis/accuracy.hpp, docs/accuracy.md) gives these settings
+/// for the slot scene's mean bed temperature, solid velocity field and discharged mass.
 template <class S>
 std::string accuracy_block(const S& solver, const Options& o, double wall_s) {
-  return analysis::accuracy_summary("slot", {"mean_temperature", "velocity_field", "discharged_mass"},
-                                    solver.time_step_report().fraction_rayleigh(), o.coupling_interval,
-                                    o.heat_interval, wall_s);
+  return (o.budget.choice ? o.budget.choice->str() : std::string()) +
+         analysis::accuracy_summary("slot", {"mean_temperature", "velocity_field", "discharged_mass"}, o.dt,
+                                    solver.time_step_report().rayleigh_time, o.coupling_interval, o.heat_interval,
+                                    wall_s);
 }
 
 }  // namespace heat_study

@@ -110,11 +110,15 @@ struct Setting {
 /// (given; default: the option's fixed default; derived: from the preset or the rule --help
 /// gives), as "  --width 0.75  (derived)", under `header`. `values`: (option, resolved value).
 inline void print_settings(std::ostream& out, const CLI::App& app, const std::string& header,
-                           const std::vector<std::pair<std::string, std::string>>& values) {
+                           const std::vector<std::pair<std::string, std::string>>& values,
+                           const std::set<std::string>& chosen = {}) {
   out << header << "\n";
   for (const auto& [name, value] : values) {
     const CLI::Option* opt = app.get_option_no_throw(name);
-    const char* how = opt && opt->count() > 0 ? "given" : opt && !opt->get_default_str().empty() ? "default" : "derived";
+    const char* how = opt && opt->count() > 0 ? "given"
+                      : chosen.count(name)    ? "chosen by the error budget"
+                      : opt && !opt->get_default_str().empty() ? "default"
+                                                               : "derived";
     out << "  " << name << " " << value << "  (" << how << ")\n";
   }
 }

@@ -135,6 +135,7 @@ int run(const Options& o) {
                              " mesh, coupling every " + std::to_string(o.coupling_interval) + " steps)"
                        : std::string("off"))
             << "\nrs_slot: " << solver.time_step_report().str() << "\n";
+  if (o.budget.choice) std::cout << "rs_slot: settings\n" << o.budget.choice->str();
 
   io::write_walls_vtp(out + "walls.vtp", solver.walls(), solver.settings().box);
   io::CsvWriter history(out + "history.csv", history_header, io::CsvWriter::resume_from(own.history_bytes));
@@ -421,10 +422,12 @@ int run(const Options& o) {
             << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, residence.csv, "
                "residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, summary.csv; "
                "*_at_<T>s.* at the --snapshot-times)\n";
-  // the accuracy study's estimate for these settings (analysis/accuracy.hpp, docs/accuracy.md)
-  std::cout << analysis::accuracy_summary("slot", {"velocity_field", "discharged_mass"},
-                                          solver.time_step_report().fraction_rayleigh(),
-                                          gas_on ? o.coupling_interval : 0, 0, wall_s);
+  // the error budget's choice and the accuracy study's estimate for these settings
+  // (analysis/error_budget.hpp, analysis/accuracy.hpp, docs/accuracy.md)
+  if (o.budget.choice) std::cout << o.budget.choice->str();
+  std::cout << analysis::accuracy_summary("slot_thesis", {"descent_profile", "pressure_drop", "velocity_field"}, o.dt,
+                                          solver.time_step_report().rayleigh_time, gas_on ? o.coupling_interval : 0, 0,
+                                          wall_s);
   return 0;
 }
 
@@ -445,7 +448,9 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--discharge-time"});
   o.named = examples::named_options(app);
   try {
+    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "rs_slot");
     apply_preset(o);
+    examples::record_error_budget(o.budget, o.run_options);
     if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured
       with_slot_model(o, [&]<class Model>() {
         scenes::SlotStudy<Model> study(study_settings(o), materials(o));

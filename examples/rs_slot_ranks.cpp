@@ -123,6 +123,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << " ranks, slot " << g.width << " m x " << g.height << " m, gas "
               << (gas_on ? "on (replicated mesh)" : "off") << ", balancer every " << balance_every << " steps\n"
               << "rs_slot_ranks: " << dom.local().time_step_report().str() << "\n";
+    if (o.budget.choice) std::cout << "rs_slot_ranks: settings\n" << o.budget.choice->str();
   }
   const std::vector<std::string> totals_extra = {"discharged_mass_kg", "imbalance"};
   parallel::TotalsCsv<Model, MpiComm> totals(
@@ -344,6 +345,7 @@ int run(const Options& o, const MpiComm& world, int balance_every) {
               << "  " << tracers_line << "\n"
               << "  output: " << o.out << "/ (particles.pvd with a piece per rank, gas.pvd, totals.csv, fields.csv, "
               << "residence.csv, residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, solid_velocity_*.png, flow_zones_*.png, solid_fraction_*.png)\n";
+    if (o.budget.choice) std::cout << o.budget.choice->str();
   }
   return 0;
 }
@@ -375,7 +377,9 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--balance-every", "--discharge-time"});
   o.named = examples::named_options(app);
   try {
+    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "rs_slot_ranks");
     apply_preset(o);
+    examples::record_error_budget(o.budget, o.run_options);
     if (o.check_options) {  // the study as the run sets it up before its pour (the library's checks too)
       parallel::DomainOptions opt;
       opt.balance_every = balance_every;

@@ -19,6 +19,7 @@
 #include <burden/scenes/slot_study.hpp>
 
 #include "checkpoint_options.hpp"
+#include "error_budget_options.hpp"
 #include "slot_checks.hpp"
 
 #include <algorithm>
@@ -60,6 +61,7 @@ struct Options {
   double inlet_velocity = 4.0, inlet_height = 0.6, inlet_width = 0.3, gas_temperature = 298.15;
   double gas_density = 1.2, gas_viscosity = 1.8e-5;
   int coupling_interval = 50;
+  ::examples::ErrorBudgetOption budget;  ///< --error-target: dt and the coupling interval chosen unless given
   int bands = 6;
   int threads = 0;
   std::uint64_t seed = 1;
@@ -87,6 +89,25 @@ struct Options {
 };
 
 inline scenes::SlotStudySettings study_settings(const Options& o);
+inline MaterialTable materials(const Options& o);
+
+/// The answers --error-target governs: the chapter-4 scene's descent profile (the flow pattern
+/// the thesis reads, v_y per column) and gas pressure drop, as the accuracy study measured them
+/// on this scene at thesis scale (slot_thesis, docs/accuracy.md).
+inline const std::vector<std::string>& budget_quantities() {
+  static const std::vector<std::string> q{"descent_profile", "pressure_drop"};
+  return q;
+}
+
+/// --error-target: dt and (with the gas) the coupling interval chosen for budget_quantities(),
+/// those given by hand kept.
+inline void apply_error_budget(Options& o) {
+  analysis::Budget b;
+  b.scene = "slot_thesis";
+  b.quantities = budget_quantities();
+  b.rayleigh_time = rayleigh_time(materials(o)[0], 0.5 * o.diameter);
+  ::examples::apply_error_budget(o.budget, b, o.named, o.dt, o.gas == "on" ? &o.coupling_interval : nullptr, nullptr);
+}
 
 /// The preset's values where the options give none, then the ranges that depend on other options
 /// (slot_checks.hpp): throws ParameterError naming the option to change.
@@ -121,6 +142,7 @@ inline void apply_preset(Options& o) {
   }
   std::sort(o.snapshot_times.begin(), o.snapshot_times.end());
   o.snapshot_times.erase(std::unique(o.snapshot_times.begin(), o.snapshot_times.end()), o.snapshot_times.end());
+  apply_error_budget(o);
 
   // the ranges that depend on other options (each option's own range CLI11 checked)
   using ::examples::Setting;
@@ -767,6 +789,7 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_option("--gas-viscosity", o.gas_viscosity, "gas viscosity, Pa s")->check(positive("Pa s"))->capture_default_str();
   app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")
       ->check(allowed<int>(Range::closed(1, 1e9)))->capture_default_str();
+  ::examples::add_error_budget_option(app, o.budget, "the descent profile and the gas pressure drop");
   app.add_option("--settle-time", o.given.settle_time, "longest settling time before discharge, s (default 3; tiny 0.6)")
       ->check(non_negative("s"));
   app.add_option("--discharge-time", o.given.discharge_time, "simulated discharge time, s (default from the preset)")
@@ -815,7 +838,8 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
        {"--checkpoint", o.checkpoints.file(o.out)}};
   values.insert(values.end(), extra.begin(), extra.end());
   ::examples::add_checkpoint_settings(values, o.checkpoints);
-  ::examples::print_settings(out, app, ::examples::checked_before_pour(program), values);
+  ::examples::print_settings(out, app, ::examples::checked_before_pour(program), values, o.budget.chosen());
+  if (o.budget.choice) out << o.budget.choice->str();
 }
 
 }  // namespace rs_slot_setup

@@ -26,6 +26,7 @@ Options preset(const std::string& name) {
   Options o;
   o.preset = name;
   o.threads = 1;
+  o.budget.target = 0;  // the fixtures predate --error-target: the thesis's settings, as a restart reads them
   apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);  // discharge_rate's
   return o;
 }

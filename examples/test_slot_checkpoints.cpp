@@ -33,6 +33,7 @@ Options tiny() {
   Options o;
   o.preset = "tiny";
   o.threads = 1;
+  o.budget.target = 0;  // the fixtures predate --error-target: the thesis's settings, as a restart reads them
   apply_preset(o);
   return o;
 }

@@ -109,7 +109,7 @@ TEST_CASE("error_estimate: the knobs' shares add; no gas or heat adds nothing; o
 
 TEST_CASE("accuracy_summary: one line per quantity after the settings", "[analysis][accuracy]") {
   const AccuracyPoint& p = accuracy_points[0];
-  const std::string s = accuracy_summary(p.scene, {p.quantity}, 0.03, 50, 50, 12.5);
+  const std::string s = accuracy_summary(p.scene, {p.quantity}, 0.03 * 2.6e-3, 2.6e-3, 50, 50, 12.5);
   CHECK(s.find("run time 12.5 s") != std::string::npos);
   CHECK(s.find(std::string(p.quantity) + ": ") != std::string::npos);
   CHECK(s.find("gas every 50 steps") != std::string::npos);

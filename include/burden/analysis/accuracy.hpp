@@ -151,13 +151,15 @@ struct ErrorEstimate {
 };
 
 /// The error of `quantity` in `scene` at dt = dt_fraction x the Rayleigh time, a gas step every
-/// coupling_interval DEM steps and a thermal update every thermal_interval: the knobs' errors
+/// coupling_interval DEM steps and a thermal update every thermal_interval, the intervals counted
+/// in steps of the study's dt (accuracy_study_dt; estimate_at below converts a run's own, and
+/// equals this at that dt): the knobs' errors
 /// (error_along) added. A non-positive interval means the run has no gas (or no heat) and adds
 /// nothing. Scenes and quantities: those of accuracy_points (e.g. "slot" with "velocity_field",
 /// "mean_temperature", "discharged_mass"). Throws ParameterError for an unknown scene or
 /// quantity or a non-positive dt_fraction.
 inline ErrorEstimate error_estimate(std::string_view scene, std::string_view quantity, double dt_fraction,
-                                    int coupling_interval, int thermal_interval) {
+                                    double coupling_interval, double thermal_interval) {
   require("accuracy.dt_fraction", dt_fraction, Range::positive());
   ErrorEstimate e;
   e.scene = scene;
@@ -181,23 +183,34 @@ inline ErrorEstimate error_estimate(std::string_view scene, std::string_view qua
   return e;
 }
 
-/// The examples' end-of-run block: the settings a run used (dt as a fraction of the Rayleigh
-/// time, the coupling and thermal intervals; <= 0: none), its wall time in s, and the estimate
-/// those settings carry for each of `quantities` of `scene`, one line each ("not in the study"
-/// for a quantity the table lacks).
-inline std::string accuracy_summary(std::string_view scene, const std::vector<std::string>& quantities,
-                                    double dt_fraction, int coupling_interval, int thermal_interval, double wall_s) {
+/// The estimate for one quantity at a run's own settings: dt in s against the Rayleigh time, the
+/// intervals read at the study's interval of equal time span (0: none).
+inline ErrorEstimate estimate_at(std::string_view scene, std::string_view quantity, double dt, double rayleigh_time,
+                                 int coupling_interval, int thermal_interval) {
+  require("accuracy.dt", dt, Range::positive(), "s");
+  require("accuracy.rayleigh_time", rayleigh_time, Range::positive(), "s");
+  const double to_study = dt / accuracy_study_dt;
+  return error_estimate(scene, quantity, dt / rayleigh_time, coupling_interval > 0 ? coupling_interval * to_study : 0.0,
+                        thermal_interval > 0 ? thermal_interval * to_study : 0.0);
+}
+
+/// The examples' end-of-run block: the settings a run used (dt in s against the Rayleigh time of
+/// its particles, the coupling and thermal intervals in its own DEM steps; <= 0: none), its wall
+/// time in s, and the estimate those settings carry for each of `quantities` of `scene`, one line
+/// each ("not in the study" for a quantity the table lacks).
+inline std::string accuracy_summary(std::string_view scene, const std::vector<std::string>& quantities, double dt,
+                                    double rayleigh_time, int coupling_interval, int thermal_interval, double wall_s) {
   std::ostringstream s;
   s.precision(3);
   s << "  accuracy (docs/accuracy.md, " << accuracy_study_mode << " study of scene '" << scene << "'): dt "
-    << 100 * dt_fraction << " % of the Rayleigh time";
+    << 100 * dt / rayleigh_time << " % of the Rayleigh time";
   if (coupling_interval > 0) s << ", gas every " << coupling_interval << " steps";
   if (thermal_interval > 0) s << ", heat every " << thermal_interval << " steps";
   s << "; run time " << wall_s << " s\n";
   for (const std::string& q : quantities) {
     s << "    " << q << ": ";
     if (detail::known(scene, q))
-      s << error_estimate(scene, q, dt_fraction, coupling_interval, thermal_interval).str() << "\n";
+      s << estimate_at(scene, q, dt, rayleigh_time, coupling_interval, thermal_interval).str() << "\n";
     else
       s << "not in the study\n";  // an example must finish its summary whatever the table holds
   }
