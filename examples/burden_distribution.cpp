@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
-    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "burden_distribution");
+    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "burden_distribution");
     apply_preset(o, {72.3, 24.1, 20.66}, 650.0, 5.0);
     examples::record_error_budget(o.budget, o.run_options);
     if (const std::string room = keep_checkpoint_headroom(o); !room.empty())

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   o.named = examples::named_options(app);
   try {
     const auto wall0 = std::chrono::steady_clock::now();
-    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "discharge_rate");
+    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "discharge_rate");
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
     examples::record_error_budget(o.budget, o.run_options);
     if (const std::string room = keep_checkpoint_headroom(o); !room.empty())

@@ -12,6 +12,7 @@
 #include "checkpoint_options.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 
 #include <optional>
@@ -65,29 +66,36 @@ inline void apply_error_budget(ErrorBudgetOption& o, burden::analysis::Budget b,
     o.choice = burden::analysis::choose_settings(b);
   } catch (const burden::ParameterError& e) {
     if (e.parameter() != "error target") throw;
-    throw burden::ParameterError("error-target", std::string("--error-target: ") + e.what());
+    char t[32];
+    std::snprintf(t, sizeof t, "%g", o.target);
+    throw burden::ParameterError("error-target", "--error-target " + std::string(t) + " cannot be met: " + e.what());
   }
   dt = o.choice->dt;
   if (coupling) *coupling = o.choice->coupling_interval;
   if (thermal) *thermal = o.choice->thermal_interval;
 }
 
-/// A restart goes on with the settings its run used. A checkpoint whose options record has no
-/// --error-target was written by a build before the budget, whose runs used the thesis's settings
-/// unless given: the budget is turned off for it (said on stdout). Call before the options are
-/// resolved; `restart` empty: nothing to do.
-inline void error_budget_for_restart(ErrorBudgetOption& o, const std::string& restart, const std::string& program) {
-  if (restart.empty() || o.target <= 0) return;
+/// A restart goes on with the settings its run used: the budget of the run that wrote the
+/// checkpoint (its recorded --error-target, unless one is given here: then the options' check
+/// refuses a different one by name). A checkpoint whose record has no --error-target was written
+/// by a build before the budget, whose runs used the thesis's settings unless given: the budget
+/// is off for it (said on stdout). Call before the options are resolved; `restart` empty: nothing.
+inline void error_budget_for_restart(ErrorBudgetOption& o, const std::set<std::string>& named, const std::string& restart,
+                                     const std::string& program) {
+  if (restart.empty()) return;
   const burden::io::CheckpointReader r(restart);
-  bool recorded = false;
   if (r.has("app:options")) {
     auto in = r.section("app:options");
     OptionValues theirs;
     in.get(theirs);
     in.finish();
-    recorded = std::any_of(theirs.begin(), theirs.end(), [](const auto& kv) { return kv.first == "--error-target"; });
+    for (const auto& [name, value] : theirs)
+      if (name == "--error-target") {
+        if (!named.count("--error-target")) o.target = std::stod(value);
+        return;
+      }
   }
-  if (recorded) return;
+  if (named.count("--error-target")) return;  // given: the options' check decides
   o.target = 0;
   std::cout << program << ": the checkpoint was written before --error-target (an older build): its run goes on "
             << "with its own time step and intervals, as given or the thesis's defaults\n";
@@ -97,8 +105,11 @@ inline void error_budget_for_restart(ErrorBudgetOption& o, const std::string& re
 /// so that a restart whose build would choose otherwise is refused by name rather than mixing two
 /// runs. Nothing when the budget is off.
 inline void record_error_budget(const ErrorBudgetOption& o, OptionValues& run_options) {
-  if (!o.choice) return;
   char b[32];
+  std::snprintf(b, sizeof b, "%.17g", o.target);  // the target in effect (0 where a restart turned it off)
+  for (auto& [name, value] : run_options)
+    if (name == "--error-target") value = b;
+  if (!o.choice) return;
   std::snprintf(b, sizeof b, "%.17g", o.choice->dt);
   run_options.emplace_back("error-budget dt", b);
   if (o.choice->coupling_interval > 0)

@@ -319,13 +319,13 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
   o.snapshot_every = g.snapshot_every.value_or(thesis ? 100.0 : tiny ? 0.25 : 2.0);
   o.average_window = g.average_window.value_or(thesis ? 20.0 : tiny ? 0.2 : 1.0);
   o.gas_tolerance = g.gas_tolerance.value_or(o.gas_law == "ideal" ? 1e-7 : 1e-9);
-  apply_error_budget(o);
 
   // the ranges that depend on other options (each option's own range CLI11 checked)
   using examples::Setting;
   const auto named = [&](const char* option) { return o.named.count(option) > 0; };
   if (o.ore + o.coal == 0)
     throw ParameterError("ore", "--ore 0 and --coal 0 leave nothing to pour; allowed: at least one sphere of either");
+  apply_error_budget(o);  // before the intervals' checks below: it may choose them
   const std::string preset = "the " + o.preset + " preset's";
   const Setting width{"--width", o.width, g.width.has_value(), preset}, height{"--height", o.height, g.height.has_value(), preset};
   const Setting taper{"--taper", o.taper, named("--taper"), "the default"};
@@ -1285,7 +1285,7 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
       {"--settle-time", num(o.settle_time)}, {"--gas-start", num(o.gas_start)}, {"--end-time", num(o.end_time)},
       {"--sample-every", num(o.sample_every)}, {"--snapshot-every", num(o.snapshot_every)},
       {"--average-window", num(o.average_window)}, {"--coupling-interval", std::to_string(o.coupling_interval)},
-      {"--heat-interval", std::to_string(o.heat_interval)}, {"--gas-tolerance", num(o.gas_tolerance)},
+      {"--heat-interval", std::to_string(o.heat_interval)}, {"--error-target", num(o.budget.target)}, {"--gas-tolerance", num(o.gas_tolerance)},
       {"--gas-iterations", std::to_string(o.gas_iterations)}, {"--threads", std::to_string(o.threads)},
       {"--seed", std::to_string(o.seed)}, {"--out", o.out}, {"--progress-seconds", num(o.progress_seconds)},
       {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)}};

@@ -448,7 +448,7 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--discharge-time"});
   o.named = examples::named_options(app);
   try {
-    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "rs_slot");
+    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "rs_slot");
     apply_preset(o);
     examples::record_error_budget(o.budget, o.run_options);
     if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured

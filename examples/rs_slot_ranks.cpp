@@ -377,7 +377,7 @@ int main(int argc, char** argv) {
   o.run_options = examples::run_options(app, {"--balance-every", "--discharge-time"});
   o.named = examples::named_options(app);
   try {
-    examples::error_budget_for_restart(o.budget, o.checkpoints.restart, "rs_slot_ranks");
+    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "rs_slot_ranks");
     apply_preset(o);
     examples::record_error_budget(o.budget, o.run_options);
     if (o.check_options) {  // the study as the run sets it up before its pour (the library's checks too)

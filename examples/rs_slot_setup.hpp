@@ -829,7 +829,7 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
        {"--opening", num(o.opening)}, {"--rate", num(o.rate)}, {"--along-screw", num(o.along_screw)},
        {"--inlet-velocity", num(o.inlet_velocity)}, {"--inlet-height", num(o.inlet_height)},
        {"--inlet-width", num(o.inlet_width)}, {"--gas-density", num(o.gas_density)},
-       {"--gas-viscosity", num(o.gas_viscosity)}, {"--coupling-interval", std::to_string(o.coupling_interval)},
+       {"--gas-viscosity", num(o.gas_viscosity)}, {"--coupling-interval", std::to_string(o.coupling_interval)}, {"--error-target", num(o.budget.target)},
        {"--settle-time", num(o.settle_time)}, {"--discharge-time", num(o.discharge_time)},
        {"--snapshot-every", num(o.snapshot_every)}, {"--average-window", num(o.average_window)},
        {"--snapshot-times", ::examples::nums(o.snapshot_times)}, {"--bands", std::to_string(o.bands)},

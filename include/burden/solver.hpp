@@ -398,7 +398,8 @@ class Solver {
     grid_.build(settings_.box, x_build, std::max(2.0 * rmax + skin_, 1e-12));
     lists_ = {};
     lists_.carry(std::move(pairs), std::move(wall_pairs));
-    lists_.build(settings_.box, walls_, x_build, p_.radius, p_.inv_mass, p_.id, grid_, skin_);
+    lists_.build(settings_.box, walls_, x_build, p_.radius, p_.inv_mass, p_.id, grid_, skin_,
+                 static_cast<std::size_t>(-1), threads_used());
     stats_ = stats;
     dirty_ = false;
   }
@@ -901,7 +902,8 @@ class Solver {
       p_.permute(grid_.cell_order());
       grid_.build(settings_.box, p_.x, cell);
     }
-    lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_, owned_count());
+    lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_, owned_count(),
+                 threaded() ? threads_used() : 1);
     dirty_ = false;
   }
 

@@ -179,12 +179,14 @@ TEST_CASE("choose_settings bad input: each parameter named", "[analysis][budget]
   b = hot_slot(0.01);
   b.dt = -1.0;
   names(b, "budget.dt");
-  b = hot_slot(1e-6);  // unreachable with nothing given: refused, with the least the study can promise
-  try {
-    choose_settings(b);
-    FAIL("an unreachable target was accepted");
-  } catch (const ParameterError& e) {
-    CHECK(e.parameter() == "error target");
-    CHECK(std::string(e.what()).find("at least") != std::string::npos);
+  for (Budget tight : {hot_slot(1e-6), thesis_slot(0.005)}) {  // below the floor (0.0011 %; 0.94 %): refused
+    try {
+      choose_settings(tight);
+      FAIL("a target below the floor was accepted");
+    } catch (const ParameterError& e) {
+      CHECK(e.parameter() == "error target");
+      CHECK(std::string(e.what()).find("chaotic floor") != std::string::npos);
+      CHECK(std::string(e.what()).find("allowed: at least") != std::string::npos);
+    }
   }
 }

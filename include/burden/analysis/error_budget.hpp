@@ -55,7 +55,7 @@ struct Budget {
   bool discount_floor = true;           ///< count knob errors within the chaotic floor as none
 
   void validate() const {
-    require("budget.target", target, Range::closed(1e-6, 1.0));
+    require("budget.target", target, Range::left_open(0.0, 1.0));
     require("budget.rayleigh_time", rayleigh_time, Range::positive(), "s");
     require("budget.reference_dt", reference_dt, Range::positive(), "s");
     require("budget.max_dt_fraction", max_dt_fraction, Range::closed(1e-4, 1.0));
@@ -154,11 +154,22 @@ inline double knob_limit(const Budget& b, Knob k) {
 }  // namespace detail
 
 /// The settings of least estimated cost within the budget (see the file's comment). Throws
-/// ParameterError for a malformed budget, and ("error target") when no choice within the measured
-/// sweeps meets the target although nothing given by hand stands in the way: the message gives
-/// the least error the study can promise for these answers.
+/// ParameterError for a malformed budget, and ("error target") for a target below a governed
+/// quantity's floor (the study cannot resolve it) or one no choice within the measured sweeps
+/// meets although nothing given by hand stands in the way: the message gives what it can promise.
 inline BudgetChoice choose_settings(const Budget& b) {
   b.validate();
+  // below a quantity's floor the study cannot tell a setting's error from chaos: no promise
+  for (const auto& q : b.quantities) {
+    const double f = error_floor(b.scene, q);
+    if (std::isfinite(f) && b.target < f) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "an error target of " << 100 * b.target << " % is below what the accuracy study resolves for " << q
+        << " of scene '" << b.scene << "' (its chaotic floor, " << 100 * f << " %); allowed: at least " << 100 * f << " %";
+      throw ParameterError("error target", m.str());
+    }
+  }
   const double tR = b.rayleigh_time;
   // candidate values of each knob: the given one, or a fine grid within the measured sweeps
   std::vector<double> dts;

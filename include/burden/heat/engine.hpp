@@ -690,7 +690,7 @@ class Engine<Transfer<Ms...>> {
     half_reach_.assign(n, 0.5 * reach);
     ones_.assign(n, 1.0);  // frozen particles too: their near terms are kept
     grid_.build(box, p.x, std::max(reach + near_skin, 1e-12));
-    near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, near_skin, rows_);
+    near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, near_skin, rows_, team(n));
     near_ids_.assign(p.id.begin(), p.id.end());
     near_rows_ = rows_;
     near_.valid = true;
