@@ -246,6 +246,7 @@ class NeighborList {
   /// pairs of i's old slot. Entries carried in from other ranks (carry()) fill what the old list
   /// lacks, the old list's own winning a duplicate. O(pairs), no sort: the rows on `team` threads.
   void restore(const Old& old, const std::vector<std::uint64_t>& id, int team) {
+    (void)team;  // without OpenMP
     carried_ = 0;
     const std::size_t n_old = std::min(old.offset.empty() ? 0 : old.offset.size() - 1, slot_id_.size());
     constexpr std::uint32_t none = ~std::uint32_t{0};
