@@ -131,6 +131,12 @@ inline double counted_share(const KnobError& k, double floor, bool discount) {
   return std::sqrt(std::max(0.0, k.error * k.error - floor * floor));
 }
 
+/// An estimate as the budget counts it: the knobs' shares, each less the floor, added.
+inline double counted(const ErrorEstimate& e, bool discount) {
+  return counted_share(e.dt, e.floor, discount) + counted_share(e.coupling, e.floor, discount) +
+         counted_share(e.thermal, e.floor, discount);
+}
+
 /// The cost of a simulated second in DEM steps' time: the steps, gas exchanges and thermal
 /// updates, and the work no time step saves.
 inline double run_cost(const Budget& b, double dt, int coupling, int thermal) {
@@ -201,10 +207,7 @@ inline BudgetChoice choose_settings(const Budget& b) {
     const double to_study = dt / accuracy_study_dt;
     for (std::size_t q = 0; q < b.quantities.size(); ++q) {
       const ErrorEstimate e = estimate_at(b.scene, b.quantities[q], dt, tR, nc, nt);
-      const double c = detail::counted_share(e.dt, e.floor, b.discount_floor) +
-                       detail::counted_share(e.coupling, e.floor, b.discount_floor) +
-                       detail::counted_share(e.thermal, e.floor, b.discount_floor);
-      worst = std::max(worst, c);
+      worst = std::max(worst, detail::counted(e, b.discount_floor));
       extrapolated = extrapolated || (!b.dt && beyond(e.dt, dt / tR)) ||
                      (!b.coupling_interval && nc > 0 && beyond(e.coupling, nc * to_study)) ||
                      (!b.thermal_interval && nt > 0 && beyond(e.thermal, nt * to_study));
@@ -282,9 +285,7 @@ inline BudgetChoice choose_settings(const Budget& b) {
   c.within = best.found;
   for (const auto& q : b.quantities) {
     const ErrorEstimate e = estimate_at(b.scene, q, c.dt, tR, c.coupling_interval, c.thermal_interval);
-    c.counted.push_back(detail::counted_share(e.dt, e.floor, b.discount_floor) +
-                        detail::counted_share(e.coupling, e.floor, b.discount_floor) +
-                        detail::counted_share(e.thermal, e.floor, b.discount_floor));
+    c.counted.push_back(detail::counted(e, b.discount_floor));
     c.estimates.push_back(e);
   }
   c.reference_dt = b.reference_dt;

@@ -160,8 +160,8 @@ class NeighborList {
     wall_history.assign(wall_particle.size());
     if constexpr (has_history) {
       restore(old, id, team);
+      slot_id_ = id;  // the keys of the next build's carry; a list without history needs none
     }
-    slot_id_ = id;
     x_build_ = x;
     ++builds_;
     index_pairs();
