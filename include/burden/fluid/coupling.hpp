@@ -133,6 +133,10 @@ class Coupling {
   std::uint64_t reduced_bytes() const noexcept { return reduced_bytes_; }
   /// Drag coefficient of each particle at the last exchange, kg/s.
   const std::vector<double>& particle_drag_coefficient() const noexcept { return K_; }
+  /// With heat: each particle's gas-particle conductance h A at the last exchange, W/K, from the
+  /// convection law at its interpolated gas state (before the interval's exponential averaging;
+  /// 0 outside the mesh). What recurrence/recorder.hpp sums per cell.
+  const std::vector<double>& particle_heat_conductance() const noexcept requires(has_heat) { return G_raw_; }
 
   /// Checks before a run: the mesh covers the particles, the cells are large enough for the map.
   /// Only particles [0, owned) are checked: the rest are ghosts (parallel/), whose owner checks
@@ -196,6 +200,7 @@ class Coupling {
     K_.assign(n, 0.0);
     if constexpr (has_heat) {
       G_eff_.assign(n, 0.0);
+      G_raw_.assign(n, 0.0);
       gas_.exchange_conductance().assign(nc, 0.0);
       gas_.exchange_source().assign(nc, 0.0);
     }
@@ -225,6 +230,7 @@ class Coupling {
           const double C = p.mass[i] * heat->heat_capacity[p.material[i]];
           const double x = G * dt_gas / C;
           G_eff_[i] = x > 1e-12 ? -std::expm1(-x) * C / dt_gas : G;
+          G_raw_[i] = G;
           for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
             const CellWeight& cw = cells_[k];
             gas_.exchange_conductance()[cw.cell] += cw.w * G_eff_[i];
@@ -394,7 +400,7 @@ class Coupling {
   CouplingReport last_;
   std::vector<std::uint32_t> offset_;
   std::vector<CellWeight> cells_;
-  std::vector<double> solid_, K_, G_eff_;
+  std::vector<double> solid_, K_, G_eff_, G_raw_;  // G_raw_: diagnostics, not in checkpoints
   [[no_unique_address]] std::conditional_t<has_heat, Convection, std::monostate> conv_{};
   std::vector<Vec3> cell_u_, grad_p_, reaction_;
   std::vector<double> pack_;  ///< split over ranks: the deposits on their way to the reduction

@@ -309,6 +309,62 @@ class GasSolver {
     return gp;
   }
 
+  /// One face of the energy equation's transport, as recurrence/recorder.hpp records the flow:
+  /// an interior face between cells `lo` and `hi` (the lower and the upper along its axis) with
+  /// its mass flux from lo to hi (kg/s) and diffusive conductance k eps A / h (W/K); an inlet face
+  /// of cell `lo` with its mass flux into the mesh and its inlet's index; an outlet face of cell
+  /// `lo` with its outward mass flux (negative: backflow).
+  struct TransportFace {
+    enum class Kind : std::uint8_t { interior, inlet, outlet } kind;
+    std::uint32_t lo, hi;
+    std::int32_t inlet;
+    double flux, diffusion;
+  };
+  /// The energy equation's faces on the current flow, in the mesh's face order (whole mesh only).
+  std::vector<TransportFace> transport_faces() const {
+    std::vector<TransportFace> out;
+    const double k = s_.gas.conductivity;
+    for (int a = 0; a < D; ++a)
+      for (std::size_t f = 0; f < flux_[a].size(); ++f) {
+        const Role role = role_[a][f];
+        if (role == Role::closed) continue;
+        const auto q = g_.face_ijk(a, f);
+        if (role == Role::interior) {
+          auto l = q;
+          --l[a];
+          out.push_back({TransportFace::Kind::interior, static_cast<std::uint32_t>(g_.index(l[0], l[1], l[2])),
+                         static_cast<std::uint32_t>(g_.index(q[0], q[1], q[2])), -1, flux_[a][f],
+                         k * face_field(a, f, eps_) * face_area_open(a, f) / g_.h(a)});
+          continue;
+        }
+        const double in_sign = q[a] == 0 ? 1.0 : -1.0;
+        const auto c = static_cast<std::uint32_t>(inner_cell(a, f));
+        if (role == Role::inlet) out.push_back({TransportFace::Kind::inlet, c, c, inlet_of_[a][f], in_sign * flux_[a][f], 0.0});
+        else out.push_back({TransportFace::Kind::outlet, c, c, -1, -in_sign * flux_[a][f], 0.0});
+      }
+    return out;
+  }
+  /// Whether cell c is solved (open, not masked).
+  bool solved(std::size_t c) const noexcept { return cell_unknown_[c] >= 0; }
+  /// Fluid-wall conductance of cell c (W/K) on the current flow, as the gas heats the walls
+  /// (`heating` false) or they heat it: 0 with adiabatic walls.
+  double wall_conductance(std::size_t c, bool heating) const noexcept {
+    if (std::isnan(s_.wall_temperature)) return 0.0;
+    const auto q = g_.ijk(c);
+    double area = 0;
+    for (int a = 0; a < D; ++a)
+      for (int side = 0; side < 2; ++side) {
+        auto fq = q;
+        fq[a] += side;
+        if (role_[a][g_.face(a, fq[0], fq[1], fq[2])] == Role::closed) area += g_.face_area(a);
+      }
+    if (area == 0.0) return 0.0;
+    const double Dh = s_.wall_hydraulic_diameter > 0 ? s_.wall_hydraulic_diameter : 2.0 * (g_.hi().x - g_.lo().x);
+    const Vec3 us = superficial_velocity(c);
+    const double Re = heat::FluidWall::reynolds(rho_[c], norm(us), Dh, s_.gas.viscosity);
+    return heat::FluidWall{}.conductance(Re, s_.gas.prandtl, heating, s_.gas.conductivity, Dh, area);
+  }
+
   /// Mass flow into the mesh through the inlets now, kg/s (split: through this rank's faces).
   double inlet_mass_flow() const {
     double m = 0;
@@ -1185,22 +1241,9 @@ class GasSolver {
     // rho follows the new T in the next step's iterations, where continuity books the expansion
   }
 
-  /// Fluid-wall conductance of cell c, W/K: h A over its closed faces (0 with adiabatic walls).
+  /// Fluid-wall conductance of cell c at its temperature now, W/K (0 with adiabatic walls).
   double wall_conductance(std::size_t c) const noexcept {
-    if (std::isnan(s_.wall_temperature)) return 0.0;
-    const auto q = g_.ijk(c);
-    double area = 0;
-    for (int a = 0; a < D; ++a)
-      for (int side = 0; side < 2; ++side) {
-        auto fq = q;
-        fq[a] += side;
-        if (role_[a][g_.face(a, fq[0], fq[1], fq[2])] == Role::closed) area += g_.face_area(a);
-      }
-    if (area == 0.0) return 0.0;
-    const double Dh = s_.wall_hydraulic_diameter > 0 ? s_.wall_hydraulic_diameter : 2.0 * (g_.hi().x - g_.lo().x);
-    const Vec3 us = superficial_velocity(c);
-    const double Re = heat::FluidWall::reynolds(rho_[c], norm(us), Dh, s_.gas.viscosity);
-    return heat::FluidWall{}.conductance(Re, s_.gas.prandtl, s_.wall_temperature > T_[c], s_.gas.conductivity, Dh, area);
+    return std::isnan(s_.wall_temperature) ? 0.0 : wall_conductance(c, s_.wall_temperature > T_[c]);
   }
 
   // cells up to which the pressure correction is factorised directly; above, conjugate gradients.

@@ -205,6 +205,25 @@ class Engine<Transfer<Ms...>> {
   /// Near-list builds so far, and the conducting pairs of the last update (diagnostics).
   std::uint64_t near_builds() const noexcept { return near_builds_; }
   std::size_t conducting_pairs() const noexcept { return gt_.size(); }
+  /// The conducting pairs of the last update, for a program that sums them by region
+  /// (recurrence/recorder.hpp): pair k joins the particles in slots pair_i(k) and pair_j(k) (as
+  /// the slots were at that update) with pair_conductances(k)[s], W/K, for each contact and near
+  /// mechanism s in the policy's order; pair_mechanism(s) is s's index in the policy.
+  static constexpr std::size_t pair_mechanisms = n_pair;
+  static constexpr std::size_t pair_mechanism(std::size_t s) noexcept {
+    for (std::size_t i = 0; i < size; ++i)
+      if (pair_slot[i] == static_cast<int>(s)) return i;
+    return size;
+  }
+  std::size_t pair_count() const noexcept { return pi_.size(); }
+  std::uint32_t pair_i(std::size_t k) const noexcept { return pi_[k]; }
+  std::uint32_t pair_j(std::size_t k) const noexcept { return pj_[k]; }
+  const double* pair_conductances(std::size_t k) const noexcept { return g_.data() + k * n_pair; }
+  /// The particle-wall terms of the last update: f(slot, mechanism index, G in W/K, T_wall in K).
+  template <class F>
+  void for_each_wall_term(F&& f) const {
+    for (const WallTerm& w : wall_terms_) f(w.i, w.mechanism, w.G, w.T);
+  }
   /// Wall time spent in each part of the updates so far, s (the profile of docs/performance.md).
   struct Profile {
     double sources = 0, contact = 0, near_build = 0, near = 0, walls = 0, solve = 0, book = 0;
