@@ -89,6 +89,14 @@ struct Options {
   int coupling_interval = 50, heat_interval = 50;
   examples::ErrorBudgetOption budget;  ///< --error-target: dt and the intervals chosen unless given
   int gas_iterations = 300;
+  // --method recurrence (issue 22): the full model to the end of a recording, its heat replayed after
+  std::string method = "full";   ///< full | recurrence
+  double record_start = 20;      ///< s of hot gas before the recording starts (the flow settles first)
+  double record_length = 20;     ///< s recorded
+  double frame = 2;              ///< s per frame
+  int refine = 1;                ///< solid cells per gas cell and axis
+  int replay_substeps = 1;
+  std::string replay_order = "loop";  ///< loop | recurrence
   int threads = 0;
   std::uint64_t seed = 1;
   std::string out;
@@ -227,6 +235,25 @@ inline void add_options(CLI::App& app, Options& o) {
       ->check(positive());
   app.add_option("--gas-iterations", o.gas_iterations, "most SIMPLEC iterations per gas step")
       ->check(allowed<int>(Range::closed(1, 1e6)))->capture_default_str();
+  app.add_option("--method", o.method,
+                 "full (CFD-DEM to --end-time) or recurrence: CFD-DEM until a recording of the flow ends "
+                 "(--record-start, --record-length), then the heat carried on the recorded flow to --end-time "
+                 "(recurrence/replay.hpp; docs/accuracy.md gives its error against full CFD-DEM)")
+      ->capture_default_str();
+  app.add_option("--record-start", o.record_start, "--method recurrence: s of hot gas before the recording starts")
+      ->check(non_negative("s"))->capture_default_str();
+  app.add_option("--record-length", o.record_length, "--method recurrence: s recorded (whole frames)")
+      ->check(positive("s"))->capture_default_str();
+  app.add_option("--frame-interval", o.frame, "--method recurrence: s per recorded frame (at least a gas step)")
+      ->check(positive("s"))->capture_default_str();
+  app.add_option("--refine", o.refine, "--method recurrence: solid cells per gas cell and axis")
+      ->check(allowed<int>(Range::closed(1, 16)))->capture_default_str();
+  app.add_option("--replay-substeps", o.replay_substeps, "--method recurrence: implicit heat steps per frame")
+      ->check(allowed<int>(Range::closed(1, 1e6)))->capture_default_str();
+  app.add_option("--replay-order", o.replay_order,
+                 "--method recurrence: loop (the frames in order, again from the first) or recurrence (after the "
+                 "last, one of the 3 frames whose start is nearest the replay's burden, at random)")
+      ->capture_default_str();
   app.add_option("--threads", o.threads, "OpenMP threads (0: all)")->check(allowed<int>(Range::closed(0, 4096)))->capture_default_str();
   app.add_option("--seed", o.seed, "random seed of the pour and the charging")
       ->check(at_least<std::uint64_t>(0))->capture_default_str();
@@ -289,6 +316,10 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
     throw ParameterError("thermal", "parameter 'thermal' = '" + o.thermal + "' is not known; allowed: thesis, realistic");
   if (o.gas_law != "ideal" && o.gas_law != "constant")
     throw ParameterError("gas-law", "parameter 'gas-law' = '" + o.gas_law + "' is not known; allowed: ideal, constant");
+  if (o.method != "full" && o.method != "recurrence")
+    throw ParameterError("method", "--method '" + o.method + "' is not known; allowed: full, recurrence");
+  if (o.replay_order != "loop" && o.replay_order != "recurrence")
+    throw ParameterError("replay-order", "--replay-order '" + o.replay_order + "' is not known; allowed: loop, recurrence");
   const Options::Given& g = o.given;
   const double share = tiny ? 300.0 / 18500.0 : thesis ? 1.0 : 2960.0 / 18500.0;
   o.ore = g.ore.value_or(static_cast<std::size_t>(std::lround(10000 * share)));
@@ -361,6 +392,25 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
                                                   " is not a multiple of the heat interval (" +
                                                   std::to_string(o.heat_interval) + ", the default); allowed: a "
                                                   "multiple of " + std::to_string(o.heat_interval));
+  }
+  // --method recurrence: the recording (from --record-start of hot gas on) ends a frame before the
+  // end at the latest (the hot gas starts at --gas-start or later: checked again when it starts)
+  if (o.method == "recurrence") {
+    if (!o.checkpoints.restart.empty())
+      throw ParameterError("restart", "--restart: a --method recurrence run cannot go on from a checkpoint (its "
+                                      "recording in progress is not in it); allowed: --method full, or run it again");
+    const double record_to = o.gas_start + o.record_start + o.record_length;
+    if (record_to > o.end_time - o.frame)
+      throw ParameterError(
+          "record-length", "--record-length " + examples::num(o.record_length) + " s after --record-start " +
+                               examples::num(o.record_start) + " s of hot gas (from --gas-start " +
+                               examples::num(o.gas_start) + " s) ends the recording at t = " + examples::num(record_to) +
+                               " s; allowed: a recording that ends a --frame-interval (" + examples::num(o.frame) +
+                               " s) or more before --end-time (" + examples::num(o.end_time) + " s)");
+    if (o.record_length < o.frame)
+      throw ParameterError("record-length", "--record-length " + examples::num(o.record_length) +
+                                                " s is shorter than one --frame-interval (" + examples::num(o.frame) +
+                                                " s); allowed: at least one frame");
   }
   // the central band: the coal's share of the burden volume x width unless given, inside the slot
   o.band_width = g.band_width.value_or(coal_volume_share(o) * o.width);
@@ -548,6 +598,17 @@ struct Ledger {
   double residual() const { return net_gas() + radiation - accounted(); }
 };
 
+/// What the replay of one case measured (not in checkpoints: a recurrence run does not restart).
+struct Replayed {
+  double record_from = 0, record_to = 0;  ///< s
+  std::size_t frames = 0;
+  std::size_t recording_bytes = 0, frame_bytes = 0;
+  double full_wall_s = 0, replay_wall_s = 0;  ///< the full CFD-DEM part (with its recording), the replay
+  double residual = 0, supplied = 0;          ///< the replay's energy books, J
+  double discharged_T = 0;                    ///< K, the burden discharged during the replay
+  double seam_share = 0;                      ///< mass moved at the seams per frame played / the burden's
+};
+
 struct CaseResult {
   std::string name, label, folder;  ///< e.g. "rate_18.07", "18.07 kg/s", out/rate_18.07
   std::string burden = "uniform";
@@ -565,6 +626,7 @@ struct CaseResult {
   io::Image final_temperature{1, 1};  ///< the last temperature snapshot
   io::Image final_burden{1, 1};       ///< the burden by material at the end
   double wall_s = 0, particle_steps = 0;
+  std::optional<Replayed> replayed;  ///< --method recurrence (not in checkpoints)
   double mean_discharge_temperature() const {
     return discharged > 0 ? discharged_T_sum / discharged : std::numeric_limits<double>::quiet_NaN();
   }
@@ -821,6 +883,10 @@ struct Run {
   std::size_t case_index = 0;      ///< of the next case, over the whole run
 };
 
+}  // namespace heat_study
+#include "heat_replay.hpp"  // --method recurrence (it uses the declarations above)
+namespace heat_study {
+
 /// Run one case: `study` is a copy of the settled bed at the case's rate. Writes the case's
 /// folder (history.csv, porosity.csv, particles.pvd, gas.pvd, walls.vtp, temperature_*.png).
 /// `resume`: go on with the case of the checkpoint being restarted from, whose study is in
@@ -866,6 +932,19 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   const std::uint64_t first = cs.first;
   const std::uint64_t steps = case_steps(o, c.t_discharge);
   const std::uint64_t end = first + steps;
+  // --method recurrence: the full model until its recording ends, the heat replayed after
+  const bool replay = o.method == "recurrence";
+  const double record_from = c.t_gas_on + o.record_start, record_to = record_from + o.record_length;
+  if (replay && record_to > o.end_time - o.frame)
+    throw ParameterError("record-length", "--record-length " + examples::num(o.record_length) + " s after --record-start " +
+                                              examples::num(o.record_start) + " s of hot gas end the recording at t = " +
+                                              examples::num(record_to) + " s; allowed: a recording that ends a frame (" +
+                                              examples::num(o.frame) + " s) or more before --end-time (" +
+                                              examples::num(o.end_time) + " s)");
+  const std::uint64_t full_end =
+      replay ? std::min(end, first + static_cast<std::uint64_t>(std::llround((record_to - c.t_discharge) / o.dt))) : end;
+  using SolverT = std::remove_cvref_t<decltype(solver)>;
+  std::optional<recurrence::Recorder<SolverT>> recorder;
   const auto& p = solver.particles();
   Ledger& E = c.energy;
   if (!resume) {
@@ -975,14 +1054,19 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   const auto every = [&](double dt) { return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(dt / o.dt))); };
   const std::uint64_t sample_every = every(o.sample_every), snapshot_every = every(o.snapshot_every),
                       field_every = every(std::min(0.05, o.average_window));
-  const std::uint64_t window_start = end - std::min(steps, every(o.average_window));
-  while (solver.step_count() < end) {
+  const std::uint64_t window_start = full_end - std::min(full_end - first, every(o.average_window));
+  while (solver.step_count() < full_end) {
     study.discharge_step([&](std::uint64_t, const scenes::Removed& rm) {
       // what a screw took (at its temperature) is charged again at the feed temperature
       E.removed += rm.mass * cp[rm.material] * rm.temperature;
       E.charged += rm.mass * cp[rm.material] * o.start_temperature;
       c.discharged_T_sum += rm.mass * rm.temperature;
     });
+    if (replay) {
+      if (recorder) recorder->sample(solver);
+      else if (solver.time() >= record_from - 0.5 * o.dt)
+        recorder.emplace(solver, recurrence::RecorderSettings{o.frame, o.refine, o.start_temperature});
+    }
     if (solver.coupling().exchanges() != cs.exchanges) {
       cs.exchanges = solver.coupling().exchanges();
       const auto& gr = solver.coupling().last_report().gas;
@@ -991,18 +1075,18 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
       E.gas_store += gr.energy_storage_rate * dt_gas;
     }
     const std::uint64_t k = solver.step_count() - first;
-    if ((k % sample_every == 0 && steps - k >= sample_every / 2) || solver.step_count() == end) sample();
+    if ((k % sample_every == 0 && steps - k >= sample_every / 2) || solver.step_count() == full_end) sample();
     if (solver.step_count() > window_start && (solver.step_count() - window_start) % field_every == 0) field.add(p);
     // every snapshot_every, and at the end (unless a snapshot was just taken)
-    if ((k % snapshot_every == 0 && steps - k >= snapshot_every / 2) || solver.step_count() == end) snapshot();
+    if ((k % snapshot_every == 0 && steps - k >= snapshot_every / 2) || solver.step_count() == full_end) snapshot();
     if (run.progress) {
       io::ProgressSample ps = io::sample(solver);
       ps.step = run.steps_before + k;
       run.progress->update(ps);
     }
-    if (solver.step_count() < end) run.checkpoints->between_steps(solver.time(), solver.step_count());
+    if (solver.step_count() < full_end) run.checkpoints->between_steps(solver.time(), solver.step_count());
   }
-  run.steps_before += steps;
+  run.steps_before += full_end - first;
   c.t_end = solver.time();
   c.particles_end = p.size();
   c.ore_end = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
@@ -1028,7 +1112,18 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   field.write_csv(dir + "porosity.csv");
   c.final_burden = with_caption(render_burden(solver, g, "t = " + io::format_number(solver.time(), 4) + " s"), c.label);
   c.wall_s = cs.wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  c.particle_steps = double(steps) * double(p.size());
+  c.particle_steps = double(full_end - first) * double(p.size());
+  if (replay) {
+    if (!recorder || recorder->recording().frames.empty())
+      throw ParameterError("record-length", "--record-length " + examples::num(o.record_length) +
+                                                " s recorded no whole frame; allowed: at least --frame-interval (" +
+                                                examples::num(o.frame) + " s)");
+    Replayed r = replay_case(solver, recorder->take(), o, run, c, hist, c.discharged);
+    r.full_wall_s = c.wall_s;
+    c.wall_s += r.replay_wall_s;
+    c.replayed = r;
+    write_replay_csv(c.folder + "/replay.csv", r, o, field.dx(), field.dy());
+  }
   return c;
 }
 
@@ -1211,7 +1306,8 @@ inline std::string case_summary(const CaseResult& c) {
     << " kg short), discharged burden at " << io::format_number(c.mean_discharge_temperature() - kelvin, 4)
     << " C; particles " << c.particles_start << " -> " << c.particles_end << " (ore " << c.ore_start << " -> "
     << c.ore_end << ")\n"
-    << "    energy: gas in - out " << io::format_number(E.net_gas() * MJ, 5) << " MJ + radiation from the particles' "
+    << "    energy" << (c.replayed ? " of the full CFD-DEM part (to t = " + io::format_number(c.replayed->record_to, 5) + " s)" : std::string())
+    << ": gas in - out " << io::format_number(E.net_gas() * MJ, 5) << " MJ + radiation from the particles' "
     << "surroundings " << io::format_number(E.radiation * MJ, 4) << " MJ = gas storage "
     << io::format_number(E.gas_store * MJ, 4)
     << " + particles' gain " << io::format_number((E.particles_end - E.particles_start) * MJ, 4) << " + discharged "
@@ -1229,7 +1325,7 @@ inline std::string case_summary(const CaseResult& c) {
     << io::format_number(100 * h.collisional / tot, 3) << ", particle-fluid-particle "
     << io::format_number(100 * h.pfp / tot, 3) << "), radiation " << io::format_number(h.radiation * MJ, 4) << " MJ ("
     << io::format_number(100 * h.radiation / tot, 3) << " %)\n"
-    << steady_summary(c)
+    << steady_summary(c) << (c.replayed ? replay_summary(*c.replayed) : std::string())
     << "    run time " << io::format_number(c.wall_s, 4) << " s, "
     << io::format_number(c.particle_steps / std::max(c.wall_s, 1e-9), 3) << " particle-steps/s\n";
   return s.str();
@@ -1288,7 +1384,10 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
       {"--heat-interval", std::to_string(o.heat_interval)}, {"--error-target", num(o.budget.target)}, {"--gas-tolerance", num(o.gas_tolerance)},
       {"--gas-iterations", std::to_string(o.gas_iterations)}, {"--threads", std::to_string(o.threads)},
       {"--seed", std::to_string(o.seed)}, {"--out", o.out}, {"--progress-seconds", num(o.progress_seconds)},
-      {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)}};
+      {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)},
+      {"--method", o.method}, {"--record-start", num(o.record_start)}, {"--record-length", num(o.record_length)},
+      {"--frame-interval", num(o.frame)}, {"--refine", std::to_string(o.refine)},
+      {"--replay-substeps", std::to_string(o.replay_substeps)}, {"--replay-order", o.replay_order}};
   values.insert(values.end(), extra.begin(), extra.end());
   examples::add_checkpoint_settings(values, o.checkpoints);
   examples::print_settings(out, app, examples::checked_before_pour(program), values, o.budget.chosen());

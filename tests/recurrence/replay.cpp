@@ -249,13 +249,7 @@ TEST_CASE("the replay's energy and mass books close to round-off with every kind
     s.order = order;
     const State x0 = state_for(r);
     Replay<Full> rp(r, Full{}, x0, s);
-    double charged = 0;
-    for (int k = 0; k < 20; ++k) {
-      const std::size_t f = rp.frame();
-      for (const Shift& sh : r.frames[f].shifts)
-        if (sh.from == r.outside()) charged += sh.mass;
-      rp.advance_frame();
-    }
+    for (int k = 0; k < 20; ++k) rp.advance_frame();
     const Books& b = rp.books();
     INFO("residual " << b.residual() << " J of " << b.supplied());
     CHECK(std::abs(b.residual()) < 1e-11 * b.supplied());
@@ -264,7 +258,10 @@ TEST_CASE("the replay's energy and mass books close to round-off with every kind
     CHECK(b.solid_walls != 0);
     CHECK(b.gas_walls != 0);
     CHECK(b.environment != 0);
-    CHECK(total_mass(rp.state()) == Approx(total_mass(x0) + charged - b.discharged_mass).epsilon(1e-12));
+    CHECK(total_mass(rp.state()) == Approx(total_mass(x0) + b.charged_mass - b.discharged_mass).epsilon(1e-12));
+    // the burden is the recording's: after each frame, the next frame's recorded start (seams aside)
+    CHECK(b.seam_mass > 0);
+    CHECK(total_mass(rp.state()) == Approx(total_mass(State{r.frames[rp.frame()].mass_start, {}, {}, {}, 0})).epsilon(0.2));
     // every mechanism exchanged heat
     for (std::size_t m = 0; m < Full::size; ++m) CHECK(rp.totals().her[m] > 0);
     // temperatures bounded by the coldest and hottest source (feed 300 K, inlets 1273 K, walls)

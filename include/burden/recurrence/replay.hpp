@@ -5,15 +5,20 @@
 // State: per node (solid cell x material) its mass M and temperature T; per gas cell its
 // temperature and gas mass rho eps. One frame of the recording, of length dt_f, in
 // `substeps` implicit steps of dt = dt_f / substeps:
-//   1. the solids move: node a hands the share S_ab / M_a,recorded of its own mass (and that
-//      mass's enthalpy) to node b; discharged mass leaves at its node's temperature, charged mass
-//      comes in at the feed temperature (the recorded mass);
+//   1. the solids move: the burden is the recording's, node by node (the replay's flow is the
+//      recorded one): each shift moves its recorded mass from node a to node b at a's
+//      temperature; discharged mass leaves at its node's temperature, charged mass comes in at the
+//      feed temperature. Where the replay's masses differ from the frame's recorded start (at a
+//      seam: after the last frame, or from the solver's state), the surplus of each material is
+//      pooled and shared among the nodes that lack (seam(): mass and energy kept and booked).
+//      Shares of the replay's own masses instead (S_ab / M_a times M_a,replay) would let the
+//      masses drift to the product operator's stationary state, which a short recording leaves
+//      far from the bed's: mass piled up in a few nodes (+7 % to +54 % in the small slot);
 //   2. backward Euler over dt on the coupled network of nodes and gas cells:
 //        node n:  (C_n/dt + sum G) T_n' - G_gs T_g' - sum_m G_nm T_m' = C_n/dt T_n + G_w T_w + G_env T_env
 //        gas  c:  (m' c V/dt + sum_out F c + sum D + G) T_c' - sum_in F c T_up' - D T_nb' - G_gs T_n'
 //                   = m c V/dt T_c + F_in c T_inlet + G_wall T_wall
-//      with the recorded conductances scaled by the node's mass over the recorded one (so a node
-//      that holds more or less burden than when recorded exchanges in proportion). The
+//      with the recorded conductances (the node holds the recorded mass). The
 //      environment terms (radiation) come from the policy's own mechanisms at the replay's
 //      temperatures: each node's particles see their cell's particles (by the recorded counts)
 //      and the gas, as the engine's neighbourhoods do, the secant conductance lagged by a step.
@@ -77,6 +82,8 @@ struct Books {
   double environment = 0;           ///< net into the solids from environment terms (radiation)
   double discharged = 0, charged = 0;
   double discharged_mass = 0, discharged_mT = 0;  ///< kg, kg K (the discharged burden's temperature)
+  double charged_mass = 0;          ///< kg
+  double seam_mass = 0;             ///< kg moved to bring the burden to a frame's recorded start
   /// Stored now less stored at the start less what came in: 0 to round-off.
   double residual() const noexcept {
     return (solid + gas) - (solid_start + gas_start) -
@@ -261,53 +268,79 @@ class Replay<heat::Transfer<Ms...>> {
     }
   }
 
+  /// Bring the replay's masses to the frame's recorded start (a seam: the last frame's end, or
+  /// the solver's state, against another frame's start). Per material, what nodes hold above
+  /// the recorded mass is pooled with its enthalpy and shared among the nodes below it, in
+  /// proportion to what they lack; a pool larger than the lack is discharged at its temperature,
+  /// a lack larger than the pool is charged at the feed temperature. Mass and energy are kept,
+  /// and booked; the seams' mass is reported (Books::seam_mass).
+  void seam(const Frame& f) {
+    const std::size_t nn = rec_.nodes(), nm = rec_.materials();
+    for (std::size_t k = 0; k < nm; ++k) {
+      const double c = rec_.heat_capacity[k];
+      double pool = 0, pool_mT = 0, lack = 0;
+      for (std::size_t n = k; n < nn; n += nm) {
+        const double d = x_.mass[n] - f.mass_start[n];
+        if (d > 0) {
+          pool += d;
+          pool_mT += d * x_.T[n];
+          x_.mass[n] = f.mass_start[n];
+        } else {
+          lack -= d;
+        }
+      }
+      if (pool == 0 && lack == 0) continue;
+      const double T_pool = pool > 0 ? pool_mT / pool : rec_.feed_temperature;
+      const double from_pool = lack > 0 ? std::min(1.0, pool / lack) : 0.0;
+      for (std::size_t n = k; n < nn; n += nm) {
+        const double need = f.mass_start[n] - x_.mass[n];
+        if (!(need > 0)) continue;
+        const double mp = need * from_pool, mf = need - mp;
+        const double H = x_.mass[n] * x_.T[n] + mp * T_pool + mf * rec_.feed_temperature;
+        x_.mass[n] = f.mass_start[n];
+        x_.T[n] = H / x_.mass[n];
+        b_.charged += mf * c * rec_.feed_temperature;
+        b_.charged_mass += mf;
+      }
+      const double left = pool - std::min(pool, lack);
+      if (left > 0) {
+        b_.discharged += left * c * T_pool;
+        b_.discharged_mass += left;
+        b_.discharged_mT += left * T_pool;
+      }
+      b_.seam_mass += pool + std::max(lack - pool, 0.0);
+    }
+  }
+
+  /// The frame's solid shifts, on the masses of its recorded start (the replay's burden is the
+  /// recording's, node by node): each moves its recorded mass at its node's temperature.
   void shift(const Frame& f) {
+    seam(f);
     const std::size_t nn = rec_.nodes(), nm = rec_.materials();
     const std::uint32_t out = rec_.outside();
-    std::vector<double> M(nn, 0.0), H(nn, 0.0), given(nn, 0.0);
+    std::vector<double> M(nn, 0.0), H(nn, 0.0);
     auto cp = [&](std::size_t n) { return rec_.heat_capacity[n % nm]; };
     for (const Shift& s : f.shifts) {
-      double m, T;
-      if (s.from == out) {  // charged at the feed temperature
-        if (s.to == out) continue;
-        m = s.mass;
-        T = rec_.feed_temperature;
+      if (s.from == out && s.to == out) continue;
+      const double m = s.mass;
+      const double T = s.from == out ? rec_.feed_temperature : x_.T[s.from];
+      if (s.from == out) {
         b_.charged += m * cp(s.to) * T;
-      } else {
-        const double rec_m = f.mass_start[s.from];
-        if (!(rec_m > 0)) continue;
-        m = x_.mass[s.from] * (s.mass / rec_m);
-        T = x_.T[s.from];
-        given[s.from] += m;
-        if (s.to == out) {
-          const double h = m * cp(s.from) * T;
-          b_.discharged += h;
-          b_.discharged_mass += m;
-          b_.discharged_mT += m * T;
-          continue;
-        }
+        b_.charged_mass += m;
+      }
+      if (s.to == out) {
+        b_.discharged += m * cp(s.from) * T;
+        b_.discharged_mass += m;
+        b_.discharged_mT += m * T;
+        continue;
       }
       M[s.to] += m;
       H[s.to] += m * cp(s.to) * T;
-    }
-    // what the recorded shifts do not account for (a node that held no burden when recorded, and
-    // round-off of the shares) stays where it is
-    for (std::size_t n = 0; n < nn; ++n) {
-      const double stay = x_.mass[n] - given[n];
-      if (stay > 0) {
-        M[n] += stay;
-        H[n] += stay * cp(n) * x_.T[n];
-      }
     }
     for (std::size_t n = 0; n < nn; ++n) {
       x_.mass[n] = M[n];
       if (M[n] > 0) x_.T[n] = H[n] / (M[n] * cp(n));
     }
-  }
-
-  /// The recorded conductances of node n scale with its mass over the recorded one.
-  double scale(const Frame& f, std::size_t n) const noexcept {
-    return f.mass_start[n] > 0 ? x_.mass[n] / f.mass_start[n] : 0.0;
   }
 
   void thermal_step(const Frame& f, double dt, double w) {
@@ -339,14 +372,13 @@ class Replay<heat::Transfer<Ms...>> {
       diag_[r] += C / dt;
       rhs_[r] += C / dt * x_.T[n];
       const std::size_t cell = n / nm;
-      const double sc = scale(f, n);
       const std::int32_t gc = rec_.gas_cell[cell];
-      if (gc >= 0 && row_[nn + gc] >= 0 && f.exchange[n] > 0) couple(r, row_[nn + gc], f.exchange[n] * sc);
+      if (gc >= 0 && row_[nn + gc] >= 0 && f.exchange[n] > 0) couple(r, row_[nn + gc], f.exchange[n]);
     }
     for (const WallTerm& wt : f.walls) {
       const int r = row_[wt.node];
       if (r < 0) continue;
-      const double G = wt.G * scale(f, wt.node);
+      const double G = wt.G;
       diag_[r] += G;
       rhs_[r] += G * wt.T;
     }
@@ -369,7 +401,7 @@ class Replay<heat::Transfer<Ms...>> {
           const std::int32_t g = rec_.near_gas[cell];
           const heat::GasView gv{x_.gas_T[g], f.eps[g]};
           const auto ex = h_.template get<M>().environment(nb, gv, mat_[k], rec_.radius[k], x_.T[n]);
-          const double G = ex.G * f.count[n] * scale(f, n);  // the node's particles, as many as it holds now
+          const double G = ex.G * f.count[n];  // each of the node's particles
           terms[n] = {G, ex.T};
           diag_[r] += G;
           rhs_[r] += G * ex.T;
@@ -381,10 +413,9 @@ class Replay<heat::Transfer<Ms...>> {
     for (std::size_t l = 0; l < f.links.size(); ++l) {
       const int a = row_[f.links[l].a], b = row_[f.links[l].b];
       if (a < 0 || b < 0) continue;
-      const double sc = std::sqrt(scale(f, f.links[l].a) * scale(f, f.links[l].b));
       double G = 0;
       for (std::size_t s = 0; s < np; ++s) G += f.link_G[l * np + s];
-      if (G > 0) couple(a, b, G * sc);
+      if (G > 0) couple(a, b, G);
     }
     // gas cells: storage, faces, walls
     std::vector<double> gas_mass_new(ng, 0.0);
@@ -439,7 +470,7 @@ class Replay<heat::Transfer<Ms...>> {
         for (std::size_t n = 0; n < nn; ++n) {
           const std::int32_t gc = rec_.gas_cell[n / nm];
           if (row_[n] < 0 || gc < 0 || row_[nn + gc] < 0 || !(f.exchange[n] > 0)) continue;
-          const double q = f.exchange[n] * scale(f, n) * (Tg(gc) - Tn(n));
+          const double q = f.exchange[n] * (Tg(gc) - Tn(n));
           rt.her[I] += std::abs(q);
           rt.net[I] += q;
         }
@@ -449,7 +480,7 @@ class Replay<heat::Transfer<Ms...>> {
           for (std::size_t l = 0; l < f.links.size(); ++l) {
             const std::uint32_t a = f.links[l].a, bb = f.links[l].b;
             if (row_[a] < 0 || row_[bb] < 0) continue;
-            const double G = f.link_G[l * np + s] * std::sqrt(scale(f, a) * scale(f, bb));
+            const double G = f.link_G[l * np + s];
             rt.her[I] += std::abs(G * (Tn(bb) - Tn(a)));
           }
       } else if constexpr (is<M, heat::term::environment>) {
@@ -462,7 +493,7 @@ class Replay<heat::Transfer<Ms...>> {
       } else if constexpr (is<M, heat::term::wall>) {
         for (const WallTerm& wt : f.walls)
           if (wt.mechanism == I && row_[wt.node] >= 0) {
-            const double q = wt.G * scale(f, wt.node) * (wt.T - Tn(wt.node));
+            const double q = wt.G * (wt.T - Tn(wt.node));
             rt.her[I] += std::abs(q);
             rt.net[I] += q;
           }
