@@ -100,6 +100,23 @@ if(BURDEN_BUILD_TESTS)
     --csv central_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --csv uniform_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --pvd central_rate_18.07/particles.pvd --pvd uniform_rate_18.07/gas.pvd)
+  # --method recurrence on the same scene: the full model to a 0.2 s recording, the replay to the end;
+  # recurrence_error then reads it beside the full run above
+  add_test(NAME "example: discharge_rate tiny recurrence"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:discharge_rate> -DCHECK=$<TARGET_FILE:check_example_outputs>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example_tests/discharge_rate_recurrence
+                   "-DARGS=--preset|tiny|--threads|1|--progress-seconds|30|--method|recurrence|--record-start|0.1|--record-length|0.2|--frame-interval|0.1|--refine|2"
+                   "-DCHECKS=--csv|curves.csv|time_s,time_since_gas_s,mean_T_K,her_convection_W,her_total_W|--summary|summary.csv|--csv|rate_4.518/history.csv|time_s,mean_T_K,discharged_mass_kg,set_mass_kg,her_convection_W|--csv|rate_4.518/replay.csv|record_from_s,record_to_s,frames,frame_bytes,replay_wall_s,energy_residual_J|--csv|rate_4.518/replay_temperature.csv|x_m,y_m,T_K,solid_mass_kg,window_T_K|--png|rate_4.518/replay_temperature.png|--vtk|rate_4.518/replay_temperature.vti|--png|bed_temperature.png"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example_test.cmake)
+  set_tests_properties("example: discharge_rate tiny recurrence" PROPERTIES LABELS "example;slow" TIMEOUT 300
+                       FIXTURES_SETUP "example_discharge_rate_recurrence")
+  add_test(NAME "example: recurrence_error on the tiny outputs"
+           COMMAND recurrence_error --full ${CMAKE_CURRENT_BINARY_DIR}/example_tests/discharge_rate/rate_4.518
+                   --replay replay=${CMAKE_CURRENT_BINARY_DIR}/example_tests/discharge_rate_recurrence/rate_4.518
+                   --window 0.2 --out ${CMAKE_CURRENT_BINARY_DIR}/example_tests/recurrence_error)
+  set_tests_properties("example: recurrence_error on the tiny outputs" PROPERTIES LABELS "example;slow" TIMEOUT 120
+                       FIXTURES_REQUIRED "example_discharge_rate;example_discharge_rate_recurrence"
+                       PASS_REGULAR_EXPRESSION "replay: steady [-0-9.na]+ C \\([-0-9.ena]+ K\\), curve max [0-9.e-]+ K, field L2 [0-9.e-]+ over [1-9][0-9]* cells")
   if(TARGET rs_slot_ranks)  # on 2 ranks (label mpi too: the asan preset skips it)
     string(REPLACE ";" "|" _launch "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};2;${MPIEXEC_PREFLAGS}")
     add_test(NAME "example: rs_slot_ranks tiny on 2 ranks"

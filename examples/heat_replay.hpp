@@ -164,9 +164,13 @@ Replayed replay_case(const S& solver, recurrence::Recording rec, const Options& 
   const std::vector<double> T = rp.cell_temperature(), M = rp.cell_mass();
   {
     io::CsvWriter f(c.folder + "/replay_temperature.csv", {"x_m", "y_m", "T_K", "solid_mass_kg", "window_T_K"});
+    // the cells that held burden over the window (T_K: at the end, or the window's mean where the
+    // cell is empty at the end); the .vti has every cell
     for (std::size_t k = 0; k < r.solid_cells(); ++k) {
+      if (!(win_m[k] > 0)) continue;
       const Vec3 x = r.centre(k);
-      f.row(x.x, x.y, T[k], M[k], win_m[k] > 0 ? win_mT[k] / win_m[k] : std::numeric_limits<double>::quiet_NaN());
+      const double Tw = win_mT[k] / win_m[k];
+      f.row(x.x, x.y, M[k] > 0 ? T[k] : Tw, M[k], Tw);
     }
   }
   io::write_image_data_vti(c.folder + "/replay_temperature.vti", r.n, r.lo, r.h,

@@ -62,8 +62,13 @@ double interpolate(const Curve& c, double t) {
   return c.T[k - 1] + a * (c.T[k] - c.T[k - 1]);
 }
 
+/// The steady value, NaN where the curve is too short to fit (a CI run of seconds).
 double steady(const Curve& c) {
-  return analysis::fit_approach(c.t_gas, c.T, std::max(0.0, c.t_gas.back() / 3)).final_value;
+  try {
+    return analysis::fit_approach(c.t_gas, c.T, std::max(0.0, c.t_gas.back() / 3)).final_value;
+  } catch (const ParameterError&) {
+    return std::nan("");
+  }
 }
 
 /// The arrays of a .vtp written by io::write_particles_vtp (raw appended, UInt64 headers).
