@@ -126,7 +126,7 @@ TEST_CASE("a fixed bed in hot gas recorded and replayed follows the full model",
       const double Tf = mean_T(full), Tr = rp.mean_temperature([](const Vec3&) { return true; });
       UNSCOPED_INFO("refine " << refine << ", t = " << t << " s: full " << Tf << " K, replay " << Tr << " K (from " << T0 << ")");
       // the lumped nodes against the particles, within 1 % of the heating since the replay began
-      CHECK(std::abs(Tr - Tf) < 0.01 * (Tf - T0));  // measured: 0.3 % (1.1 K of 361 K at 3 s)
+      CHECK(std::abs(Tr - Tf) < 0.005 * (Tf - T0));  // measured: 0.14 % (0.5 K of 361 K at 3 s)
     }
     const recurrence::Books& b = rp.books();
     CHECK(std::abs(b.residual()) < 1e-11 * b.supplied());

@@ -101,8 +101,8 @@ TEST_CASE("a counter-current plug flow through a heated bed reaches the exchange
   };
   const double e50 = error_at(50, 4), e100 = error_at(100, 4), e200 = error_at(200, 4);
   UNSCOPED_INFO("max error / (T_in - T_feed): " << e50 << " " << e100 << " " << e200);
-  CHECK(e100 < 0.006);  // measured 0.0030 (and 0.0059, 0.0015 at 50 and 200 cells)
-  CHECK(e200 < 0.003);
+  CHECK(e100 < 0.004);  // measured 0.0021 (and 0.0040, 0.0011 at 50 and 200 cells)
+  CHECK(e200 < 0.002);
   // first order in the cell size
   CHECK(e50 / e100 == Approx(2.0).margin(0.35));
   CHECK(e100 / e200 == Approx(2.0).margin(0.35));
@@ -319,7 +319,7 @@ TEST_CASE("the replay refuses what it cannot play, by name", "[recurrence]") {
     CHECK_THAT(e.what(), Catch::Contains("'replay.substeps'") && Catch::Contains("allowed: ["));
   }
   ReplaySettings many;
-  many.substeps = 200;
+  many.substeps = 100;
   CHECK_NOTHROW(Replay<Full>(bad, Full{}, state_for(bad), many));
   Recording empty = r;
   empty.frames.clear();
