@@ -91,10 +91,11 @@ struct Options {
   int gas_iterations = 300;
   // --method recurrence (issue 22): the full model to the end of a recording, its heat replayed after
   std::string method = "full";   ///< full | recurrence
+  // the defaults from the error study in the small slot (docs/accuracy.md, "Recurrence")
   double record_start = 20;      ///< s of hot gas before the recording starts (the flow settles first)
-  double record_length = 20;     ///< s recorded
+  double record_length = 40;     ///< s recorded
   double frame = 2;              ///< s per frame
-  int refine = 1;                ///< solid cells per gas cell and axis
+  int refine = 2;                ///< solid cells per gas cell and axis
   int replay_substeps = 1;
   std::string replay_order = "loop";  ///< loop | recurrence
   int threads = 0;

@@ -12,8 +12,8 @@
 //   - the discharged burden's temperature (the replay's own part), both, K;
 //   - run times: the full run's, the replayed case's (its full CFD-DEM part with the recording,
 //     and the replay alone), the speed-up over the same simulated time.
-// Outputs: recurrence_error.csv, bed_temperature.png (the curves), work_precision.png (error
-// against run time). SI units; temperatures in K (figures in C).
+// Outputs: recurrence_error.csv, bed_temperature.png (the curves), work_precision.png (the steady
+// value's error against run time, with the full run's own uncertainty), work_precision_field.png. SI units; temperatures in K (figures in C).
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/approach.hpp>
@@ -62,14 +62,15 @@ double interpolate(const Curve& c, double t) {
   return c.T[k - 1] + a * (c.T[k] - c.T[k - 1]);
 }
 
-/// The steady value, NaN where the curve is too short to fit (a CI run of seconds).
-double steady(const Curve& c) {
+/// The steady value and its uncertainty, NaN where the curve is too short to fit (a CI run of seconds).
+analysis::Approach fit(const Curve& c) {
   try {
-    return analysis::fit_approach(c.t_gas, c.T, std::max(0.0, c.t_gas.back() / 3)).final_value;
+    return analysis::fit_approach(c.t_gas, c.T, std::max(0.0, c.t_gas.back() / 3));
   } catch (const ParameterError&) {
-    return std::nan("");
+    return {};
   }
 }
+double steady(const Curve& c) { return fit(c).final_value; }
 
 /// The arrays of a .vtp written by io::write_particles_vtp (raw appended, UInt64 headers).
 struct Snapshot {
@@ -157,7 +158,8 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     const fs::path fd(full);
     const Curve cf = read_curve(fd);
-    const double Tf_inf = steady(cf), wall_full = wall_of_case(fd);
+    const analysis::Approach af = fit(cf);
+    const double Tf_inf = af.final_value, wall_full = wall_of_case(fd);
     const double t_end = cf.t_gas.back();
     // the full field: its snapshots within the window before its end
     const auto snaps = series(fd);
@@ -167,7 +169,10 @@ int main(int argc, char** argv) {
                          "steady_replay_K", "steady_error_K", "curve_max_error_K", "curve_rms_error_K", "field_L2",
                          "cells", "full_wall_s", "case_wall_s", "record_wall_s", "replay_wall_s", "speedup",
                          "speedup_without_recording", "frame_bytes", "seam_share"});
-    io::LinePlot curves(960, 620), wp(960, 620);
+    io::LinePlot curves(960, 620), wp(960, 620), wf(960, 620);
+    wf.title("temperature field error against run time").x_label("run time (s)").y_label("field L2 / full field's rise");
+    wf.x_scale(io::Scale::log);
+    wf.legend(io::Corner::top_right);
     curves.title("mean bed temperature: full CFD-DEM and recurrence").x_label("time since the hot gas (s)").y_label("temperature (C)");
     curves.legend(io::Corner::bottom_right);
     wp.title("error against run time (same simulated time)").x_label("run time (s)").y_label("|steady T error| (K)");
@@ -182,7 +187,8 @@ int main(int argc, char** argv) {
       s.width = 2.0;
       curves.add(s);
     }
-    std::cout << "full run " << full << ": steady " << Tf_inf - kelvin << " C, " << wall_full << " s\n";
+    std::cout << "full run " << full << ": steady " << Tf_inf - kelvin << " +- " << af.uncertainty << " C, " << wall_full
+              << " s\n";
     std::size_t k = 0;
     for (const std::string& spec : replays) {
       const auto eq = spec.find('=');
@@ -253,6 +259,8 @@ int main(int argc, char** argv) {
       p.x = {case_wall};
       p.y = {std::abs(Tr_inf - Tf_inf)};
       wp.add(p);
+      p.y = {L2};
+      wf.add(p);
       ++k;
     }
     io::Series ref;  // the full run's time, at 0 K: the reference every error is taken against
@@ -263,8 +271,19 @@ int main(int argc, char** argv) {
     ref.x = {wall_full};
     ref.y = {0.0};
     wp.add(ref);
+    if (std::isfinite(af.uncertainty)) {  // the reference is itself uncertain by this much
+      io::Series band;
+      band.name = "the full run's own uncertainty";
+      band.x = {1.0, 1e5};
+      band.y = {af.uncertainty, af.uncertainty};
+      band.colour = io::Rgb{0, 0, 0};
+      band.width = 1.0;
+      wp.add(band);
+      wp.x_range(std::max(1.0, wall_full / 1000), wall_full * 3);
+    }
     curves.write((fs::path(out) / "bed_temperature.png").string());
     wp.write((fs::path(out) / "work_precision.png").string());
+    wf.write((fs::path(out) / "work_precision_field.png").string());
   } catch (const std::exception& e) {
     std::cerr << "recurrence_error: error: " << e.what() << "\n";
     return 1;
