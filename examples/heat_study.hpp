@@ -801,7 +801,7 @@ class Checkpoints {
   /// `program` goes into the composition: one heat study does not restart from another's file.
   Checkpoints(const Options& o, const std::string& program)
       : path_(o.checkpoints.file(o.out)),
-        composition_(Study::checkpoint_composition() + "; " + program) {
+        composition_(Study::checkpoint_composition() + "; " + program), recurrence_(o.method == "recurrence") {
     policy_ = o.checkpoints.policy();
     if (!o.checkpoints.restart.empty()) {
       from_.emplace(o.checkpoints.restart);
@@ -840,8 +840,10 @@ class Checkpoints {
     if (stop_.requested()) {
       const std::string how = write();
       throw Stopped{std::string(stop_.name()) + " at t = " + io::format_number(time, 6) + " s (step " +
-                    std::to_string(step) + "): checkpoint written to " + path_ + " (" + how + "); go on with --restart " +
-                    path_ + " and the same options"};
+                    std::to_string(step) + "): checkpoint written to " + path_ + " (" + how + ")" +
+                    (recurrence_ ? std::string("; a --method recurrence run does not restart (its recording in progress "
+                                               "is not in the checkpoint): run it again")
+                                 : "; go on with --restart " + path_ + " and the same options")};
     }
     if (policy_.enabled() && policy_.due(time, step)) {
       write();
@@ -866,6 +868,7 @@ class Checkpoints {
 
  private:
   std::string path_, composition_;
+  bool recurrence_ = false;  ///< --method recurrence: its checkpoints do not restart
   io::StopSignal stop_;
   io::CheckpointPolicy policy_;
   std::optional<io::CheckpointReader> from_;
