@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
                    replay_wall = rp.number(0, "replay_wall_s");
       const double speedup = wall_full / case_wall, no_rec = wall_full / std::max(replay_wall, 1e-9);
       table.row(label, rp.number(0, "frame_interval_s"), rp.number(0, "refine"), record_to - record_from,
-                rp.number(0, "substeps"), rt.rows.empty() ? "" : rp.rows[0][rp.column("order")], Tf_inf, Tr_inf,
+                rp.number(0, "substeps"), rp.rows[0][rp.column("order")], Tf_inf, Tr_inf,
                 Tr_inf - Tf_inf, worst, n ? std::sqrt(sq / double(n)) : std::nan(""), L2, cells, wall_full, case_wall,
                 record_wall, replay_wall, speedup, no_rec, rp.number(0, "frame_bytes"), rp.number(0, "seam_share"));
       std::cout << label << ": steady " << Tr_inf - kelvin << " C (" << Tr_inf - Tf_inf << " K), curve max "

@@ -394,7 +394,6 @@ class Replay<heat::Transfer<Ms...>> {
       trip_.emplace_back(a, b, -G);
       trip_.emplace_back(b, a, -G);
     };
-    std::vector<double> env_G(nn, 0.0), env_T(nn, 0.0);
     std::array<std::vector<std::pair<double, double>>, size> env_terms;  // per env mechanism: (G, T) per node
     // nodes: storage, exchange with the gas, walls, environment
     for (std::size_t n = 0; n < nn; ++n) {
