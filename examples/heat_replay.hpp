@@ -11,25 +11,6 @@
 
 namespace heat_study {
 
-/// The study's ledger (Fig. 6.7's mechanisms) from the replay's rates or totals by mechanism.
-template <class Policy, class R>
-HerLedger ledger_of_replay(const R& r) {
-  HerLedger h;
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    auto one = [&]<std::size_t K>() {
-      using M = typename Policy::template at<K>;
-      if constexpr (std::is_same_v<heat::term_t<M>, heat::term::gas>) h.convection = r.her[K], h.net_convection = r.net[K];
-      if constexpr (std::is_same_v<M, heat::StaticConduction>) h.static_conduction = r.her[K];
-      if constexpr (std::is_same_v<M, heat::CollisionalConduction>) h.collisional = r.her[K];
-      if constexpr (std::is_same_v<M, heat::ParticleFluidParticle>) h.pfp = r.her[K];
-      if constexpr (std::is_same_v<M, heat::Radiation>) h.radiation = r.her[K], h.net_radiation = r.net[K];
-      if constexpr (std::is_same_v<M, heat::WallConduction>) h.wall = r.her[K], h.net_wall = r.net[K];
-    };
-    (one.template operator()<I>(), ...);
-  }(std::make_index_sequence<Policy::size>{});
-  return h;
-}
-
 /// The replay's temperature per solid cell as a map, the same colours as the particle snapshots.
 inline io::Image replay_map(const recurrence::Recording& rec, const std::vector<double>& T, const Options& o,
                             double top, const std::string& title) {
@@ -103,7 +84,7 @@ Replayed replay_case(const S& solver, recurrence::Recording rec, const Options& 
     }
     outlet_T = F_out > 0 ? H_out / F_out : 0.0;
   };
-  HerLedger last = ledger_of_replay<Policy>(rp.totals());
+  HerLedger last = ledger_of(rp.totals());
   double t_last = rp.time();
   // the cells' temperature averaged over the last --average-window (by frame, mass-weighted)
   std::vector<double> win_m(r.solid_cells(), 0.0), win_mT(r.solid_cells(), 0.0);
@@ -123,15 +104,8 @@ Replayed replay_case(const S& solver, recurrence::Recording rec, const Options& 
     c.T_mean.push_back(rp.mean_temperature(bed));
     c.T_centre.push_back(rp.mean_temperature(centre));
     c.T_outer.push_back(rp.mean_temperature(outer));
-    const HerLedger now = ledger_of_replay<Policy>(rp.totals());
-    HerSample h;
-    h.t = t;
-    const double inv = t > t_last ? 1 / (t - t_last) : 0.0;
-    h.rate.convection = (now.convection - last.convection) * inv;
-    h.rate.static_conduction = (now.static_conduction - last.static_conduction) * inv;
-    h.rate.collisional = (now.collisional - last.collisional) * inv;
-    h.rate.pfp = (now.pfp - last.pfp) * inv;
-    h.rate.radiation = (now.radiation - last.radiation) * inv;
+    const HerLedger now = ledger_of(rp.totals());
+    const HerSample h = her_between(last, now, t_last, t);
     c.her.push_back(h);
     last = now;
     t_last = t;
@@ -154,7 +128,7 @@ Replayed replay_case(const S& solver, recurrence::Recording rec, const Options& 
   c.t_end = rp.time();
   c.discharged += b.discharged_mass;
   c.discharged_T_sum += b.discharged_mT;
-  const HerLedger tot = ledger_of_replay<Policy>(rp.totals());
+  const HerLedger tot = ledger_of(rp.totals());
   c.her_total.convection += tot.convection;
   c.her_total.static_conduction += tot.static_conduction;
   c.her_total.collisional += tot.collisional;

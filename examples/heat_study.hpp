@@ -581,6 +581,19 @@ struct HerSample {
   double conduction() const { return rate.static_conduction + rate.collisional + rate.pfp; }
 };
 
+/// The mean rates between two ledgers of booked heat, at t_before and t (s).
+inline HerSample her_between(const HerLedger& before, const HerLedger& now, double t_before, double t) {
+  HerSample h;
+  h.t = t;
+  const double inv = t > t_before ? 1 / (t - t_before) : 0.0;
+  h.rate.convection = (now.convection - before.convection) * inv;
+  h.rate.static_conduction = (now.static_conduction - before.static_conduction) * inv;
+  h.rate.collisional = (now.collisional - before.collisional) * inv;
+  h.rate.pfp = (now.pfp - before.pfp) * inv;
+  h.rate.radiation = (now.radiation - before.radiation) * inv;
+  return h;
+}
+
 /// Energy bookkeeping of a case, J, from its start: what the gas brought in and took out
 /// (enthalpies c_p T from 0 K), the gas's own storage, the particles' m c_p T, the burden
 /// discharged (at its temperature) and charged again (at the feed temperature), and the gas heat
@@ -1033,14 +1046,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     c.T_centre.push_back(mc > 0 ? mtc / mc : std::numeric_limits<double>::quiet_NaN());
     c.T_outer.push_back(m > mc ? (mt - mtc) / (m - mc) : std::numeric_limits<double>::quiet_NaN());
     const HerLedger now = ledger_of(solver.thermal().totals());
-    HerSample h;
-    h.t = t;
-    const double inv = t > cs.t_last ? 1 / (t - cs.t_last) : 0.0;
-    h.rate.convection = (now.convection - cs.her_last.convection) * inv;
-    h.rate.static_conduction = (now.static_conduction - cs.her_last.static_conduction) * inv;
-    h.rate.collisional = (now.collisional - cs.her_last.collisional) * inv;
-    h.rate.pfp = (now.pfp - cs.her_last.pfp) * inv;
-    h.rate.radiation = (now.radiation - cs.her_last.radiation) * inv;
+    const HerSample h = her_between(cs.her_last, now, cs.t_last, t);
     c.her.push_back(h);
     cs.her_last = now;
     cs.t_last = t;

@@ -102,11 +102,9 @@ class Replay<heat::Transfer<Ms...>> {
   using policy_type = heat::Transfer<Ms...>;
   static constexpr std::size_t size = sizeof...(Ms);
 
-  /// Rates of the last substep by mechanism (policy index), W: `her` the sum of |Q| over the
-  /// network's exchanges of that mechanism, `net` the heat into the solids.
-  struct Rates {
-    std::array<double, size> her{}, net{};
-  };
+  /// Rates of the last substep by mechanism (heat::Rates, as the thermal engine's), W: `her` the
+  /// sum of |Q| over the network's exchanges of that mechanism, `net` the heat into the solids.
+  using Rates = heat::Rates<policy_type>;
 
   Replay(Recording rec, policy_type policy, State initial, ReplaySettings s = {})
       : rec_(std::move(rec)), h_(std::move(policy)), s_(s), x_(std::move(initial)), rng_(s.seed) {
@@ -114,10 +112,7 @@ class Replay<heat::Transfer<Ms...>> {
     rec_.check();
     if (rec_.frames.empty()) throw ParameterError("recording", "parameter 'recording' holds no frame; allowed: one or more frames");
     // the recording must be of this policy's mechanisms, in this order
-    std::vector<std::string> mine;
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-      (mine.emplace_back(policy_type::template at<I>::name), ...);
-    }(std::make_index_sequence<size>{});
+    const std::vector<std::string> mine(Rates::names.begin(), Rates::names.end());
     if (mine != rec_.mechanisms) {
       auto join = [](const std::vector<std::string>& v) {
         std::string t;
