@@ -5,7 +5,9 @@
 //   1. half kick of v and w with the forces of the last step, then drift of x;
 //   2. neighbour lists rebuilt only when some particle moved more than half the skin
 //      (positions wrapped, particles sorted by cell now and then; history survives both);
-//   3. contact forces and torques, each pair once (Newton's third law exactly), then walls;
+//   3. contact forces and torques, each pair once (Newton's third law exactly), then walls; the
+//      normal damping reads the normal velocity at the step's end (the half-step velocity plus the
+//      half kick the step began with), so damped contacts are second order in dt;
 //   4. second half kick; a non-finite state stops the run and restores the last good state (on
 //      ranks, parallel/domain.hpp: every rank, once the ranks agree);
 //   5. with gas (a drag law in the model): every coupling interval, porosity and drag to the mesh,
@@ -235,6 +237,7 @@ class Solver {
     check_periodic_lengths();
     rebuild();
     check_initial_overlaps();
+    kick_.assign(p_.size(), Vec3{});  // the velocities are the step's end already
     compute_forces();
     if constexpr (has_heat) {
       thermal_.check(materials_);
@@ -263,13 +266,19 @@ class Solver {
     const bool same = x0.size() == p_.size();
     const NearestImage image(settings_.box);
     double disp2 = 0.0;
+    kick_.resize(p_.size());
 #if BURDEN_OMP
 #pragma omp parallel for schedule(static) reduction(max : disp2) if (par) num_threads(threads_used())
 #endif
     for (long i = 0; i < n; ++i) {
       const double im = p_.inv_mass[i];
-      if (im == 0.0) continue;
-      p_.v[i] += h * (im * total_force(i) + g);
+      if (im == 0.0) {
+        kick_[i] = Vec3{};
+        continue;
+      }
+      const Vec3 k = h * (im * total_force(i) + g);
+      kick_[i] = k;
+      p_.v[i] += k;
       p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
       p_.x[i] += dt * p_.v[i];
       if (same) disp2 = std::max(disp2, norm2(image(p_.x[i] - x0[i])));
@@ -278,6 +287,8 @@ class Solver {
     bool again = dirty_ || !same || disp2 > 0.25 * skin_ * skin_;
     if (exchange_) again = exchange_(again);  // parallel/: ranks agree, migrate, refresh ghosts
     if (again) rebuild();
+    // a rebuild may have sorted the slots, and ghosts (parallel/) arrive with their owners' forces
+    if (again || owned_count() < p_.size()) fill_kicks(again ? 0 : owned_count());
     compute_forces();
     const long n2 = static_cast<long>(owned_count());  // particles may have migrated (parallel/)
     long bad = n2;
@@ -650,7 +661,8 @@ class Solver {
     for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
       const std::uint32_t i = lists_.wall_particle[k];
       contact::Geometry g;
-      if (wall_geometry(i, lists_.wall_index[k], g))
+      double ai;
+      if (wall_geometry(i, lists_.wall_index[k], g, ai))
         fn(i, p_.size() + lists_.wall_index[k], g, pair_tab_[p_.material[i] * nm + walls_.material(lists_.wall_index[k])]);
     }
   }
@@ -762,8 +774,13 @@ class Solver {
   void build_pair_table() {
     const std::size_t nm = materials_.size();
     pair_tab_.resize(nm * nm);
+    share_tab_.resize(nm * nm);
     for (std::size_t a = 0; a < nm; ++a)
-      for (std::size_t b = 0; b < nm; ++b) pair_tab_[a * nm + b] = law_.pair(materials_.pair(a, b));
+      for (std::size_t b = 0; b < nm; ++b) {
+        const MaterialPair m = materials_.pair(a, b);
+        pair_tab_[a * nm + b] = law_.pair(m);
+        share_tab_[a * nm + b] = m.share;
+      }
   }
 
   /// Rayleigh time, Hertz contact time and the stability bound over every pair of particle
@@ -912,6 +929,7 @@ class Solver {
   struct BasicSide {
     BasicVec3<R> v, w;
     R r, inv_mass, inv_inertia, T;
+    BasicVec3<R> kick;  ///< the half kick of the step's start (kick_), m/s
   };
   using Side = BasicSide<double>;
   BURDEN_INLINE Side side(std::size_t i) const noexcept {
@@ -926,7 +944,7 @@ class Solver {
   template <class R>
   BURDEN_INLINE BasicSide<R> side_of(const std::uint32_t* idx, const R& radius) const noexcept {
     BasicSide<R> o{gather<R>(p_.v, idx), gather<R>(p_.w, idx), radius, gather<R>(p_.inv_mass, idx),
-                   gather<R>(p_.inv_inertia, idx), R(0)};
+                   gather<R>(p_.inv_inertia, idx), R(0), gather<R>(kick_, idx)};
     if constexpr (has_heat) o.T = gather<R>(p_.template get<field::Temperature>(), idx);
     return o;
   }
@@ -942,12 +960,13 @@ class Solver {
   }
 
   /// The contact state of touching particles a (i) and b (j) at separation d (nearest image),
-  /// |d| = dist; the lever arms a_i, a_j come back too (the torques need them). One form for one
-  /// contact and for one contact per lane.
+  /// |d| = dist; the lever arms a_i, a_j come back too (the torques need them). `share`: the part
+  /// of the overlap in i's surface (MaterialPair::share). One form for one contact and for one
+  /// contact per lane.
   template <class R>
   BURDEN_INLINE contact::BasicGeometry<R> pair_state(const BasicSide<R>& a, const BasicSide<R>& b,
-                                                     const BasicVec3<R>& d, const R& dist, R& ai,
-                                                     R& aj) const noexcept {
+                                                     const BasicVec3<R>& d, const R& dist, const R& share,
+                                                     R& ai, R& aj) const noexcept {
     const R rs = a.r + b.r;
     contact::BasicGeometry<R> g;
     g.overlap = rs - dist;
@@ -957,42 +976,51 @@ class Solver {
     const R dd = lanes::select(apart, dist, 1.0), im = a.inv_mass + b.inv_mass;
     const R q = 1.0 / (dd * rs * im);
     g.n = lanes::select(apart, (rs * im * q) * d, BasicVec3<R>{R(1), R(0), R(0)});
-    ai = a.r - 0.5 * g.overlap;
-    aj = b.r - 0.5 * g.overlap;
+    ai = a.r - share * g.overlap;
+    aj = b.r - (1.0 - share) * g.overlap;
     g.r_eff = a.r * b.r * (dd * im * q);
     g.m_eff = dd * rs * q;
     g.inv_inertia = a.inv_inertia + b.inv_inertia;
     g.v_rel = b.v - a.v - cross(ai * a.w + aj * b.w, g.n);
-    g.v_n = dot(g.v_rel, g.n);
-    g.v_t = g.v_rel - g.v_n * g.n;
+    const R vn_half = dot(g.v_rel, g.n);
+    g.v_t = g.v_rel - vn_half * g.n;
+    g.v_n = vn_half + dot(b.kick - a.kick, g.n);  // spin adds nothing along n
     g.w_rel = a.w - b.w;
     g.dt = R(settings_.dt);
     if constexpr (has_heat) g.temperature = 0.5 * (a.T + b.T);
     return g;
   }
 
+  /// The state of a listed pair between steps (the velocities are the step's end: no kick).
   bool pair_geometry(std::size_t i, std::size_t j, contact::Geometry& g) const noexcept {
     const Vec3 d = settings_.box.separation(p_.x[i], p_.x[j]);
     const double rs = p_.radius[i] + p_.radius[j], d2 = norm2(d);
     if (d2 >= rs * rs) return false;
     double ai, aj;
-    g = pair_state(side(i), side(j), d, std::sqrt(d2), ai, aj);
+    Side a = side(i), b = side(j);
+    a.kick = b.kick = Vec3{};
+    g = pair_state(a, b, d, std::sqrt(d2), share_tab_[p_.material[i] * materials_.size() + p_.material[j]], ai, aj);
     return true;
   }
 
-  bool wall_geometry(std::size_t i, std::size_t wall, contact::Geometry& g) const noexcept {
+  /// Particle i against wall `wall`; `ai`, the lever arm, comes back. `in_step`: inside a step's
+  /// force pass, where the normal velocity is predicted to the step's end (between steps it is
+  /// there already).
+  bool wall_geometry(std::size_t i, std::size_t wall, contact::Geometry& g, double& ai,
+                     bool in_step = false) const noexcept {
     const WallHit hit = walls_.hit(wall, p_.x[i]);
     const double ri = p_.radius[i];
     if (!(hit.distance < ri)) return false;
     g.overlap = ri - hit.distance;
     g.n = -hit.normal;
-    const double ai = ri - 0.5 * g.overlap;
+    ai = ri - share_tab_[p_.material[i] * materials_.size() + walls_.material(wall)] * g.overlap;
     g.r_eff = ri;
     g.m_eff = p_.mass[i];
     g.inv_inertia = p_.inv_inertia[i];
     g.v_rel = -p_.v[i] - cross(ai * p_.w[i], g.n);
-    g.v_n = dot(g.v_rel, g.n);
-    g.v_t = g.v_rel - g.v_n * g.n;
+    const double vn_half = dot(g.v_rel, g.n);
+    g.v_t = g.v_rel - vn_half * g.n;
+    g.v_n = in_step ? vn_half - dot(kick_[i], g.n) : vn_half;
     g.w_rel = p_.w[i];
     g.dt = settings_.dt;
     if constexpr (has_heat) g.temperature = p_.template get<field::Temperature>()[i];
@@ -1055,8 +1083,19 @@ class Solver {
           if (!is_zero(lists_.history[k0 + l])) lists_.history[k0 + l] = history_type{};
       return;
     }
+    const std::size_t nm = materials_.size();
+    const std::size_t q0 = p_.material[I[0]] * nm + p_.material[J[0]];
+    bool uniform = true;
+    if constexpr (W > 1)
+      if (nm > 1)
+        for (std::size_t l = 1; l < valid; ++l) uniform = uniform && p_.material[I[l]] * nm + p_.material[J[l]] == q0;
+    R share = R(share_tab_[q0]);
+    if constexpr (W > 1)
+      if (!uniform)
+        share = lanes::generate<R>([&](std::size_t l) { return share_tab_[p_.material[I[l]] * nm + p_.material[J[l]]]; });
     R ai, aj;
-    const contact::BasicGeometry<R> g = pair_state(side_of<R>(I, ri), side_of<R>(J, rj), d, lanes::sqrt(d2), ai, aj);
+    const contact::BasicGeometry<R> g =
+        pair_state(side_of<R>(I, ri), side_of<R>(J, rj), d, lanes::sqrt(d2), share, ai, aj);
     H h;
     if constexpr (std::is_same_v<R, double>) {
       if constexpr (law_type::has_history) h = lists_.history[k0];
@@ -1064,12 +1103,6 @@ class Solver {
       contact::load_lanes<R>(&lists_.history[k0], valid, h);
     }
     contact::BasicResult<R> res;
-    const std::size_t nm = materials_.size();
-    const std::size_t q0 = p_.material[I[0]] * nm + p_.material[J[0]];
-    bool uniform = true;
-    if constexpr (W > 1)
-      if (nm > 1)
-        for (std::size_t l = 1; l < valid; ++l) uniform = uniform && p_.material[I[l]] * nm + p_.material[J[l]] == q0;
     if (uniform) {
       res = law_(pair_tab_[q0], g, h);
     } else if constexpr (W > 1) {  // a batch across material pairs: each pair type over its lanes
@@ -1236,7 +1269,8 @@ class Solver {
   BURDEN_INLINE bool wall_pair(std::size_t k, Vec3& f, Vec3& t, ContactStats& st) noexcept {
     const std::uint32_t i = lists_.wall_particle[k];
     contact::Geometry g;
-    if (!wall_geometry(i, lists_.wall_index[k], g)) {
+    double ai;
+    if (!wall_geometry(i, lists_.wall_index[k], g, ai, true)) {
       if constexpr (law_type::has_history)
         if (!is_zero(lists_.wall_history[k])) lists_.wall_history[k] = history_type{};
       return false;
@@ -1244,12 +1278,20 @@ class Solver {
     const auto& pp = pair_tab_[p_.material[i] * materials_.size() + walls_.material(lists_.wall_index[k])];
     const contact::Result res = law_(pp, g, lists_.wall_history[k]);
     f = res.force;
-    t = (p_.radius[i] - 0.5 * g.overlap) * cross(g.n, res.tangential) + res.torque;
+    t = ai * cross(g.n, res.tangential) + res.torque;
     ++st.wall_contacts;
     st.max_overlap_ratio = std::max(st.max_overlap_ratio, 0.5 * g.overlap / p_.radius[i]);
     return true;
   }
 
+
+  /// kick_ for slots [from, size()) from the forces of the last step (the step's first half kick).
+  void fill_kicks(std::size_t from) {
+    const double h = 0.5 * settings_.dt;
+    kick_.resize(p_.size());
+    for (std::size_t i = from; i < p_.size(); ++i)
+      kick_[i] = p_.inv_mass[i] == 0.0 ? Vec3{} : h * (p_.inv_mass[i] * total_force(i) + settings_.gravity);
+  }
 
   void compute_forces() {
     stats_ = {};
@@ -1299,6 +1341,11 @@ class Solver {
   std::vector<double> heat_capacity_;  ///< J/(kg K) per material (with heat)
   particles_type p_;
   std::vector<pair_params> pair_tab_;
+  std::vector<double> share_tab_;  ///< MaterialPair::share per (a, b), as pair_tab_
+  /// Per slot, the half kick h a the step began with (zero for fixed particles), m/s: the normal
+  /// damping adds it to the half-step velocity to read the velocity at the step's end. Scratch:
+  /// rewritten each step before the forces, neither kept nor checkpointed.
+  std::vector<Vec3> kick_;
   NeighborList<history_type> lists_;
   CellGrid grid_;
   ContactStats stats_;

@@ -16,6 +16,33 @@
 
 namespace burden::contact {
 
+/// The onset factor of a damping term that grows as d^(Num/Den) from first touch.
+///
+/// Velocity Verlet books the force evaluated at a step's end over the step around it. A contact
+/// that began within the last step (s = d / (-v_n dt) <= 1: its overlap younger than one step at
+/// its approach speed) has had part of its first impulse fall between the evaluations, and a term
+/// that starts as d^p with p < 1 is too rough at onset for that to average out: the restitution of
+/// heavily damped contacts was first order in dt, varying with where in a step the contact began.
+/// The factor books the impulse from the estimated onset to half a step past the evaluation,
+///   int_0^((s+1/2) dt) t^p dt / (dt (s dt)^p) = (s + 1/2)^(p+1) / ((p + 1) s^p),
+/// and is 1 for every other contact (docs/accuracy.md, "Restitution against the time step").
+/// Elastic terms start as d^1 or smoother and are second order as they are.
+template <int Num, int Den, class R>
+BURDEN_INLINE R onset_factor(const BasicGeometry<R>& g) noexcept {
+  static_assert(Den > 0 && (Num == 0 || 4 % Den == 0) && Num * 4 < 4 * Den, "p in {0, 1/4, 1/2, 3/4}");
+  const R reach = -g.v_n * g.dt;  // the overlap one step of approach makes
+  const auto young = g.overlap > 0.0 && g.overlap < reach;
+  if (!lanes::any(young)) return R(1);
+  const R s = g.overlap / lanes::select(young, reach, g.overlap);
+  const R x = s + 0.5, r = x / s;
+  R rp = R(1);
+  if constexpr (Num * 4 == Den) rp = lanes::sqrt(lanes::sqrt(r));         // p = 1/4
+  else if constexpr (Num * 2 == Den) rp = lanes::sqrt(r);                 // p = 1/2
+  else if constexpr (Num * 4 == 3 * Den) rp = r / lanes::sqrt(lanes::sqrt(r));  // p = 3/4
+  constexpr double p = static_cast<double>(Num) / Den;
+  return lanes::select(young, x * rp * (1.0 / (1.0 + p)), R(1));
+}
+
 /// The thesis's damped Hertz law (Table 3.1; Zhu et al. 2007):
 ///   f_en = 4/3 E* sqrt(R*) d^1.5,  f_dn = -c_n sqrt(6 m_ij E* sqrt(R* d)) v_n,
 /// with c_n computed from the pair's restitution (hertz_damping_from_restitution) and the total
@@ -32,7 +59,7 @@ struct HertzDamped {
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R a = lanes::sqrt(g.r_eff * g.overlap);             // contact radius
     const R elastic = (4.0 / 3.0) * p.E_star * a * g.overlap; // = 4/3 E* sqrt(R*) d^1.5
-    const R damp = p.c_n * lanes::sqrt(6.0 * g.m_eff * p.E_star * a);
+    const R damp = p.c_n * lanes::sqrt(6.0 * g.m_eff * p.E_star * a) * onset_factor<1, 4>(g);  // ~ d^(1/4)
     const R total = elastic - damp * g.v_n;
     return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
@@ -84,7 +111,7 @@ struct LinearSpringDashpot {
   template <class R>
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R elastic = p.k_n * g.overlap;
-    const R total = elastic - 2.0 * p.zeta * lanes::sqrt(p.k_n * g.m_eff) * g.v_n;
+    const R total = elastic - 2.0 * p.zeta * lanes::sqrt(p.k_n * g.m_eff) * onset_factor<0, 1>(g) * g.v_n;
     return {elastic, lanes::select(total > 0.0, total, 0.0), lanes::sqrt(g.r_eff * g.overlap)};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept { return 0.5 * p.k_n * g.overlap * g.overlap; }
@@ -119,7 +146,7 @@ struct HertzScaledSpring {
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R a = lanes::sqrt(g.r_eff * g.overlap);
     const R elastic = a * p.k_n * g.overlap;
-    const R total = elastic - a * g.m_eff * p.gamma_n * g.v_n;
+    const R total = elastic - a * g.m_eff * p.gamma_n * onset_factor<1, 2>(g) * g.v_n;  // ~ d^(1/2)
     return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept {

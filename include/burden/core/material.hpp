@@ -57,6 +57,10 @@ struct MaterialPair {
   double rolling = 0;       ///< mu_r, m
   double restitution = 1;   ///< e
   double cohesion = 0;      ///< J/m^3
+  /// The share of the overlap taken by a's surface, (1-nu_a^2)/E_a over the sum of both
+  /// compliances (Hertz: each surface yields as its compliance): the contact point lies
+  /// R_a - share d from a's centre and R_b - (1 - share) d from b's. 1/2 for like materials.
+  double share = 0.5;
 };
 
 /// Optional per-pair overrides of the mixing rules (measured pair data beats any rule).
@@ -73,6 +77,11 @@ inline MaterialPair mix(const Material& a, const Material& b, const PairOverride
   p.G_star = 1.0 / (2 * (2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus +
                     2 * (2 - b.poisson_ratio) * (1 + b.poisson_ratio) / b.youngs_modulus);
   p.poisson = 0.5 * (a.poisson_ratio + b.poisson_ratio);
+  {
+    const double ca = (1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus;
+    const double cb = (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus;
+    p.share = ca == cb ? 0.5 : ca / (ca + cb);  // exactly 1/2 for like materials
+  }
   p.friction = o.friction.value_or(0.5 * (a.friction + b.friction));
   p.rolling = o.rolling_friction.value_or(0.5 * (a.rolling_friction + b.rolling_friction));
   p.restitution = o.restitution.value_or(0.5 * (a.restitution + b.restitution));
