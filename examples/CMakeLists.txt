@@ -94,6 +94,8 @@ if(BURDEN_BUILD_TESTS)
   burden_example_test(discharge_rate CHECKS ${_heat_checks}
     --csv rate_4.518/history.csv time_s,mean_T_K,discharged_mass_kg,set_mass_kg,her_convection_W
     --csv rate_4.518/porosity.csv x_m,y_m,solid_fraction
+    --csv rate_4.518/discharged_particles.csv id,initial_fill,residence_s,T_discharge_K,T_max_K,above_373.15K_s
+    --png rate_4.518/discharged_particles.png
     --png rate_4.518/temperature_*.png --vtk rate_4.518/particles_*.vtp --vtk rate_4.518/gas_*.vti
     --pvd rate_4.518/particles.pvd --pvd rate_4.518/gas.pvd)
   burden_example_test(burden_distribution CHECKS ${_heat_checks} --png burden_end.png --png temperature_regions.png

@@ -13,6 +13,7 @@
 #include <burden/analysis/accuracy.hpp>
 #include <burden/analysis/approach.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/thermal_history.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
@@ -127,6 +128,9 @@ struct Options {
   double settle_time = 0, gas_start = 0, end_time = 0;
   double sample_every = 0, snapshot_every = 0, average_window = 0;
   double gas_tolerance = 0;  ///< the gas solve's mass residual (fluid::GasSolverSettings)
+  /// K: each discharged particle's time above these (discharged_particles.csv); 100, 300, 500 C
+  std::vector<double> above{373.15, 573.15, 773.15};
+  double history_every = 0.05;  ///< s between observations of the particles' thermal histories
 };
 
 /// The options every heat example shares, each number with its allowed range (option_checks.hpp);
@@ -223,6 +227,14 @@ inline void add_options(CLI::App& app, Options& o) {
       ->check(positive("s"));
   app.add_option("--snapshot-every", o.given.snapshot_every, "simulated seconds between snapshots (PNG, VTK)")
       ->check(positive("s"));
+  app.add_option("--above", o.above,
+                 "temperatures, K, ascending: each discharged particle's time above each goes to "
+                 "discharged_particles.csv, with its highest temperature and residence time")
+      ->check(positive("K"))->delimiter(',')->capture_default_str();
+  app.add_option("--history-every", o.history_every,
+                 "simulated seconds between observations of the particles' thermal histories (the time "
+                 "above a temperature is exact to one of them per crossing)")
+      ->check(positive("s"))->capture_default_str();
   app.add_option("--average-window", o.given.average_window, "simulated seconds at the end over which the porosity is averaged")
       ->check(positive("s"));
   app.add_option("--coupling-interval", o.coupling_interval, "DEM steps per gas step")
@@ -321,6 +333,12 @@ inline void apply_preset(Options& o, std::vector<double> thesis_rates, double th
     throw ParameterError("method", "--method '" + o.method + "' is not known; allowed: full, recurrence");
   if (o.replay_order != "loop" && o.replay_order != "recurrence")
     throw ParameterError("replay-order", "--replay-order '" + o.replay_order + "' is not known; allowed: loop, recurrence");
+  if (o.above.size() > 16)
+    throw ParameterError("above", "--above has " + std::to_string(o.above.size()) + " temperatures; allowed: 0 to 16");
+  for (std::size_t k = 1; k < o.above.size(); ++k)
+    if (!(o.above[k] > o.above[k - 1]))
+      throw ParameterError("above", "--above " + examples::num(o.above[k]) + " K after " + examples::num(o.above[k - 1]) +
+                                        " K; allowed: temperatures in ascending order");
   const Options::Given& g = o.given;
   const double share = tiny ? 300.0 / 18500.0 : thesis ? 1.0 : 2960.0 / 18500.0;
   o.ore = g.ore.value_or(static_cast<std::size_t>(std::lround(10000 * share)));
@@ -908,6 +926,60 @@ namespace heat_study {
 /// folder (history.csv, porosity.csv, particles.pvd, gas.pvd, walls.vtp, temperature_*.png).
 /// `resume`: go on with the case of the checkpoint being restarted from, whose study is in
 /// `study` already.
+/// The discharged particles' thermal histories of a case (its discharged_particles.csv, which a
+/// restarted case goes on writing): discharged_particles.png (highest temperature against residence
+/// time, the initial fill apart from the charged particles), and a summary line per cohort.
+inline std::string particle_histories(const std::string& dir, const Options& o, const std::string& label) {
+  const io::CsvTable t = io::read_csv(dir + "discharged_particles.csv");
+  std::vector<analysis::ThermalStay> stays(t.rows.size());
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    analysis::ThermalStay& st = stays[r];
+    st.initial_fill = t.number(r, "initial_fill") != 0.0;
+    st.t_enter = t.number(r, "entered_s");
+    st.t_leave = t.number(r, "left_s");
+    st.T_leave = t.number(r, "T_discharge_K");
+    st.T_max = t.number(r, "T_max_K");
+    for (double T : o.above) st.time_above.push_back(t.number(r, "above_" + io::format_number(T, 6) + "K_s"));
+  }
+  io::LinePlot plot(760, 480);
+  plot.title(label + ": discharged particles").x_label("residence time, s").y_label("highest temperature, C");
+  for (const bool fill : {true, false}) {
+    std::vector<double> x, y;
+    for (const auto& st : stays)
+      if (st.initial_fill == fill) {
+        x.push_back(st.residence());
+        y.push_back(st.T_max - kelvin);
+      }
+    io::Series se;
+    se.name = fill ? "in the bed at the start (times cut short)" : "charged during the case";
+    se.x = std::move(x);
+    se.y = std::move(y);
+    se.style = io::Style::markers;
+    se.marker_radius = 2.0;
+    plot.add(std::move(se));
+  }
+  if (!stays.empty()) plot.write(dir + "discharged_particles.png");
+  std::ostringstream out;
+  out << "discharged particles: " << stays.size();
+  for (const bool fill : {false, true}) {
+    const analysis::ThermalSummary su =
+        analysis::summarise(stays, o.above.size(), [fill](const analysis::ThermalStay& st) { return st.initial_fill == fill; });
+    out << (fill ? "; initial fill " : " (charged ") << su.count;
+    if (su.count == 0) {
+      out << (fill ? "" : ")");
+      continue;
+    }
+    out << ": highest T " << io::format_number(su.T_max_mean - kelvin, 4) << " C mean ("
+        << io::format_number(su.T_max_lo - kelvin, 4) << " to " << io::format_number(su.T_max_hi - kelvin, 4)
+        << "), residence " << io::format_number(su.residence_mean, 4) << " s";
+    for (std::size_t k = 0; k < o.above.size(); ++k)
+      out << ", above " << io::format_number(o.above[k] - kelvin, 4) << " C: " << io::format_number(100 * su.share_above[k], 3)
+          << " % for " << io::format_number(su.mean_time_above[k], 3) << " s";
+    out << (fill ? "" : ")");
+  }
+  return out.str();
+}
+
 template <class StudyT>
 CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) {
   const Options& o = run.o;
@@ -930,6 +1002,9 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   io::VtkSeries series(dir + "particles.pvd"), gas_series(dir + "gas.pvd");
   analysis::SlabField field(study.settings().mesh_cells_x, study.settings().mesh_cells_y, {0, 0, 0},
                             {g.width, g.height, g.depth});
+  // each discharged particle's highest temperature, time above --above and residence
+  analysis::ThermalHistory histories(o.above);
+  std::uint64_t stays_bytes = 0;
   if (resume) {
     auto in = run.checkpoints->restart()->section("app:case");
     c = load_case(in);
@@ -937,6 +1012,10 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     series.load(in);
     gas_series.load(in);
     field.load(in);
+    if (in.left() > 0) {  // written from 2026-12-25 on; an older case's histories start at the restart
+      histories.load(in);
+      in.get(stays_bytes);
+    }
     in.finish();
   } else {
     // the hot gas: at --gas-start, or now if the bed settled later
@@ -984,6 +1063,13 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
       "gas_iterations"};
   io::CsvWriter hist = resume ? io::CsvWriter(dir + "history.csv", hist_header, io::CsvWriter::Resume{cs.hist_bytes})
                               : io::CsvWriter(dir + "history.csv", hist_header);
+  std::vector<std::string> stays_header = {"id", "material", "initial_fill", "entered_s", "left_s", "residence_s",
+                                           "T_discharge_K", "T_max_K"};
+  for (double T : o.above) stays_header.push_back("above_" + io::format_number(T, 6) + "K_s");
+  io::CsvWriter stays = stays_bytes > 0
+                            ? io::CsvWriter(dir + "discharged_particles.csv", stays_header, io::CsvWriter::Resume{stays_bytes})
+                            : io::CsvWriter(dir + "discharged_particles.csv", stays_header);
+  if (!histories.started()) histories.observe(p, solver.time());  // the bed now is the initial fill
   // while the case runs, it is in every checkpoint
   run.checkpoints->add("case", [&](io::CheckpointWriter& w) {
     io::PrefixedWriter pw(w, "case.");
@@ -997,6 +1083,8 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     series.save(out);
     gas_series.save(out);
     field.save(out);
+    histories.save(out);
+    out.put(static_cast<std::uint64_t>(stays.bytes()));
     cs.wall_s = wall_before;
   });
   struct Unregister {
@@ -1063,7 +1151,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   if (!resume) sample();  // the start
   const auto every = [&](double dt) { return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(dt / o.dt))); };
   const std::uint64_t sample_every = every(o.sample_every), snapshot_every = every(o.snapshot_every),
-                      field_every = every(std::min(0.05, o.average_window));
+                      field_every = every(std::min(0.05, o.average_window)), history_every = every(o.history_every);
   const std::uint64_t window_start = full_end - std::min(full_end - first, every(o.average_window));
   while (solver.step_count() < full_end) {
     study.discharge_step([&](std::uint64_t, const scenes::Removed& rm) {
@@ -1071,6 +1159,11 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
       E.removed += rm.mass * cp[rm.material] * rm.temperature;
       E.charged += rm.mass * cp[rm.material] * o.start_temperature;
       c.discharged_T_sum += rm.mass * rm.temperature;
+      const analysis::ThermalStay st = histories.leave(rm.id, rm.material, solver.time(), rm.temperature);
+      std::vector<double> row{double(st.id), double(st.material), st.initial_fill ? 1.0 : 0.0, st.t_enter,
+                              st.t_leave, st.residence(), st.T_leave, st.T_max};
+      row.insert(row.end(), st.time_above.begin(), st.time_above.end());
+      stays.row_values(row);
     });
     if (replay) {
       if (recorder) recorder->sample(solver);
@@ -1085,6 +1178,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
       E.gas_store += gr.energy_storage_rate * dt_gas;
     }
     const std::uint64_t k = solver.step_count() - first;
+    if (k % history_every == 0) histories.observe(p, solver.time());
     if ((k % sample_every == 0 && steps - k >= sample_every / 2) || solver.step_count() == full_end) sample();
     if (solver.step_count() > window_start && (solver.step_count() - window_start) % field_every == 0) field.add(p);
     // every snapshot_every, and at the end (unless a snapshot was just taken)
@@ -1097,6 +1191,8 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     if (solver.step_count() < full_end) run.checkpoints->between_steps(solver.time(), solver.step_count());
   }
   run.steps_before += full_end - first;
+  stays.flush();
+  std::cout << "case " << c.label << ": " << particle_histories(dir, o, c.label) << "\n";
   c.t_end = solver.time();
   c.particles_end = p.size();
   c.ore_end = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
