@@ -25,6 +25,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #if defined(BURDEN_WITH_OPENMP) && defined(_OPENMP)
@@ -67,6 +68,8 @@ struct Settings {
                                     ///< every slot of the law allows it; false: one pair at a time (the
                                     ///< same forces to round-off, for checks)
   heat::Settings heat;              ///< read only by a model with heat transfer
+  bool echo_warnings = true;        ///< also print each warning to std::cerr as it is raised
+                                    ///< (Solver::warnings() keeps them all either way)
 
   void validate() const {
     box.validate();
@@ -90,6 +93,16 @@ struct ParticleSpec {
   Vec3 w{};                     ///< rad/s
   bool frozen = false;          ///< a frozen particle never moves (infinite mass in contacts)
   double temperature = std::numeric_limits<double>::quiet_NaN();  ///< K; NaN: Settings::heat.initial_temperature
+};
+
+/// One current contact as a user reads it (Solver::contacts()).
+struct ContactRecord {
+  std::uint64_t id = 0;        ///< permanent id of particle i
+  std::uint64_t partner = 0;   ///< permanent id of particle j; for a wall, its index in Walls
+  bool wall = false;           ///< j is a wall
+  double overlap = 0;          ///< m
+  Vec3 normal{};               ///< unit normal from i's centre towards j
+  double normal_speed = 0;     ///< v_rel . n, m/s (negative while approaching)
 };
 
 /// Per-step statistics of the contact loop.
@@ -433,6 +446,7 @@ class Solver {
     dt_report_ = whole.dt_report_;
     dt_rmin_ = whole.dt_rmin_;  // the whole scene's sizes: an add is checked as the file's run would
     dt_rmax_ = whole.dt_rmax_;
+    dt_count_ = whole.dt_count_;
     prepared_ = whole.prepared_;
     if constexpr (has_gas) coupling_ = whole.coupling_;
     if constexpr (has_heat) {
@@ -465,8 +479,21 @@ class Solver {
   double skin() const noexcept { return skin_; }
   const ContactStats& contact_stats() const noexcept { return stats_; }
   const TimeStepReport& time_step_report() const noexcept { return dt_report_; }
+  /// Every warning raised so far, oldest first (printed as well unless Settings::echo_warnings is off).
   const std::vector<std::string>& warnings() const noexcept { return warnings_; }
   std::size_t size() const noexcept { return p_.size(); }
+  /// The slot holding the particle of permanent id `id` (Particles::id), or none. Slots move when
+  /// the store is sorted, particles are removed or a state is restored; this looks the id up again
+  /// whenever the slot it remembers holds another. Not thread-safe (it keeps its index).
+  std::optional<std::size_t> slot_of(std::uint64_t id) const {
+    if (auto it = id_slot_.find(id); it != id_slot_.end() && it->second < p_.size() && p_.id[it->second] == id)
+      return it->second;
+    id_slot_.clear();
+    id_slot_.reserve(p_.size());
+    for (std::size_t i = 0; i < p_.size(); ++i) id_slot_.emplace(p_.id[i], static_cast<std::uint32_t>(i));
+    if (auto it = id_slot_.find(id); it != id_slot_.end()) return it->second;
+    return std::nullopt;
+  }
   int threads() const noexcept { return threads_used(); }
   /// The gas phase and its coupling (only in a scene with gas).
   const coupling_type& coupling() const noexcept requires(has_gas) { return coupling_; }
@@ -647,6 +674,16 @@ class Solver {
     }
   }
 
+  /// Every current contact (particle pairs in list order, then wall contacts), by permanent id.
+  std::vector<ContactRecord> contacts() const {
+    std::vector<ContactRecord> out;
+    for_each_contact([&](std::size_t i, std::size_t j, const contact::Geometry& g, const pair_params&) {
+      const bool wall = j >= p_.size();
+      out.push_back({p_.id[i], wall ? j - p_.size() : p_.id[j], wall, g.overlap, g.n, g.v_n});
+    });
+    return out;
+  }
+
   /// Visit every current particle-particle contact as (i, j, geometry, pair params); j is the
   /// partner index, or walls() index + size() for a wall.
   template <class Fn>
@@ -790,18 +827,22 @@ class Solver {
   void analyse_time_step(std::optional<std::pair<std::size_t, double>> extra = std::nullopt) {
     const std::size_t nm = materials_.size();
     std::vector<double> rmin(nm, INFINITY), rmax(nm, 0.0);
+    std::vector<std::size_t> count(nm, 0);  // a pair of one material needs two of its particles
     for (std::size_t i = 0; i < p_.size(); ++i) {
       rmin[p_.material[i]] = std::min(rmin[p_.material[i]], p_.radius[i]);
       rmax[p_.material[i]] = std::max(rmax[p_.material[i]], p_.radius[i]);
+      ++count[p_.material[i]];
     }
     if (scene_rmin_.size() == nm && scene_rmax_.size() == nm)  // parallel/: the other ranks' sizes
       for (std::size_t a = 0; a < nm; ++a) {
         rmin[a] = std::min(rmin[a], scene_rmin_[a]);
         rmax[a] = std::max(rmax[a], scene_rmax_[a]);
+        if (scene_rmax_[a] > 0.0) count[a] += 2;  // their counts are not known here: assume they meet
       }
     if (extra) {
       rmin[extra->first] = std::min(rmin[extra->first], extra->second);
       rmax[extra->first] = std::max(rmax[extra->first], extra->second);
+      ++count[extra->first];
     }
     TimeStepReport r;
     r.dt = settings_.dt;
@@ -821,7 +862,7 @@ class Solver {
       if (rmax[a] == 0.0) continue;
       r.rayleigh_time = std::min(r.rayleigh_time, rayleigh_time(materials_[a], rmin[a]));
       for (std::size_t b = 0; b < nm; ++b) {
-        if (rmax[b] == 0.0) continue;
+        if (rmax[b] == 0.0 || (a == b && count[a] < 2)) continue;  // only pairs that can meet
         for (double ra : {rmin[a], rmax[a]})
           for (double rb : {rmin[b], rmax[b]}) consider(a, ra, b, rb, false);
       }
@@ -830,6 +871,7 @@ class Solver {
     }
     if (!extra && settings_.auto_dt && std::isfinite(r.recommended_dt()) && r.recommended_dt() > 0.0)
       settings_.dt = r.dt = r.recommended_dt();
+    dt_count_ = count;
     if (!settings_.check_time_step || !std::isfinite(r.largest_stable_dt)) {
       dt_report_ = r;
       dt_rmin_ = std::move(rmin);
@@ -852,14 +894,16 @@ class Solver {
                           std::to_string(int(100 * TimeStepReport::warn_fraction_rayleigh)) +
                           " % of the Rayleigh time or below " +
                           std::to_string(int(TimeStepReport::warn_steps_per_contact)) + " steps per contact");
-      std::cerr << "burden: warning: " << warnings_.back() << '\n';
+      if (settings_.echo_warnings) std::cerr << "burden: warning: " << warnings_.back() << '\n';
     }
   }
 
   /// A particle added mid-run whose material and size lie outside those prepare() analysed (a
   /// smaller or a larger sphere has a shorter contact) is checked against dt before it is added.
   void check_new_time_step(std::size_t material, double r) {
-    if (material < dt_rmin_.size() && r >= dt_rmin_[material] && r <= dt_rmax_[material]) return;
+    // a second particle of a material makes a pair type the analysis had no reason to consider
+    const bool first_pair = material < dt_count_.size() && dt_count_[material] < 2;
+    if (!first_pair && material < dt_rmin_.size() && r >= dt_rmin_[material] && r <= dt_rmax_[material]) return;
     analyse_time_step(std::pair<std::size_t, double>{material, r});
   }
 
@@ -1351,6 +1395,8 @@ class Solver {
   ContactStats stats_;
   TimeStepReport dt_report_;
   std::vector<double> dt_rmin_, dt_rmax_;  ///< per material, the sizes dt_report_ covers
+  std::vector<std::size_t> dt_count_;      ///< per material, the particles dt_report_ counted
+  mutable std::unordered_map<std::uint64_t, std::uint32_t> id_slot_;  ///< slot_of's index
   std::vector<double> scene_rmin_, scene_rmax_;  ///< parallel/ only: the whole domain's sizes
   std::vector<std::string> warnings_;
   PairOut pair_out_;  ///< pass 1's per-pair forces and torques (scratch, rebuilt every step)

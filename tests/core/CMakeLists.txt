@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-burden_test(test_core SOURCES bad_input.cpp composition.cpp)
+burden_test(test_core SOURCES bad_input.cpp composition.cpp user_api.cpp)
 
 # "Must not compile": reading the temperature of a DEM-only solver is a compile error. The test
 # builds an EXCLUDE_FROM_ALL target and passes only if that build fails (WILL_FAIL); the control,
