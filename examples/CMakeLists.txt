@@ -39,6 +39,7 @@ burden_example(discharge_rate discharge_rate.cpp)
 burden_example(burden_distribution burden_distribution.cpp)
 burden_example(thesis_comparison thesis_comparison.cpp)
 burden_example(recurrence_error recurrence_error.cpp)
+burden_example(sticking sticking.cpp)
 if(TARGET burden::mpi)  # the slot study on MPI ranks (mpirun -np N rs_slot_ranks ...)
   burden_example(rs_slot_ranks rs_slot_ranks.cpp)
   target_link_libraries(rs_slot_ranks PRIVATE burden::mpi)
@@ -102,6 +103,10 @@ if(BURDEN_BUILD_TESTS)
     --csv central_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --csv uniform_rate_18.07/history.csv time_s,mean_T_K,centre_T_K,outer_T_K,discharged_mass_kg
     --pvd central_rate_18.07/particles.pvd --pvd uniform_rate_18.07/gas.pvd)
+  burden_example_test(sticking CHECKS --summary summary.csv --energy --png sticking.png --png sticking_flow.png
+    --csv bonds_rate_4.518/sticking.csv time_s,stuck_contacts,clusters,largest_cluster,particles_in_clusters,max_T_K
+    --csv bonds_rate_4.518/sticking_profile.csv y_lo_m,particles,stuck_contacts,particles_in_clusters
+    --csv no_bonds_rate_4.518/flow_zones.csv x_m,y_m --csv bonds_rate_4.518/discharged_particles.csv id,T_max_K)
   # --method recurrence on the same scene: the full model to a 0.2 s recording, the replay to the end;
   # recurrence_error then reads it beside the full run above
   add_test(NAME "example: discharge_rate tiny recurrence"
@@ -153,6 +158,7 @@ if(BURDEN_BUILD_TESTS)
   burden_options_test(rs_slot "${_cases}/rs_slot.cases" "-DPREFIX=--preset|tiny")
   burden_options_test(discharge_rate "${_cases}/heat.cases" "-DPREFIX=--preset|tiny")
   burden_options_test(burden_distribution "${_cases}/heat.cases|${_cases}/burden_distribution.cases" "-DPREFIX=--preset|tiny")
+  burden_options_test(sticking "${_cases}/heat.cases|${_cases}/sticking.cases" "-DPREFIX=--preset|tiny")
   burden_options_test(thesis_comparison "${_cases}/thesis_comparison.cases")
   if(TARGET rs_slot_ranks)  # on one rank: the options are rs_slot's, through its own main
     string(REPLACE ";" "|" _launch_one "${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};1;${MPIEXEC_PREFLAGS}")
@@ -207,7 +213,9 @@ if(BURDEN_BUILD_TESTS)
   # agrees to 1e-12 of each column's largest value)
   set(_close "-DCHECK=$<TARGET_FILE:check_example_outputs>|1e-9")
   set(_fixtures ${PROJECT_SOURCE_DIR}/tests/io/checkpoints)
-  set(_tiny "--preset|tiny|--threads|1|--progress-seconds|100")
+  # --legacy-kinematics: those builds' contact kinematics (dde0cf1 changed the lever arms and the
+  # normal damping), so that what is compared is the migration, not that change
+  set(_tiny "--preset|tiny|--threads|1|--progress-seconds|100|--legacy-kinematics")
   foreach(build ababfff 9517738 6038c78 1d323ed 80b1131 ff1962c)
     set(_migrated ON)
     if(build STREQUAL "ff1962c")  # the shared sections: read as they are

@@ -13,7 +13,9 @@
 #include <burden/analysis/accuracy.hpp>
 #include <burden/analysis/approach.hpp>
 #include <burden/analysis/fields.hpp>
+#include <burden/analysis/sticking.hpp>
 #include <burden/analysis/thermal_history.hpp>
+#include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
@@ -104,6 +106,7 @@ struct Options {
   std::string out;
   double progress_seconds = 5;
   bool check_options = false;   ///< --check-options: check and print the settings, do not run
+  bool legacy_kinematics = false;  ///< --legacy-kinematics (Settings::legacy_contact_kinematics)
   std::set<std::string> named;  ///< the options on the command line: a refusal names one of them
   examples::CheckpointOptions checkpoints;
   examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
@@ -276,6 +279,9 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_flag("--check-options", o.check_options,
                "check the options (each its own range, then those that depend on others), print the settings a run "
                "would use, and exit without running: 0 if they are fine");
+  app.add_flag("--legacy-kinematics", o.legacy_kinematics,
+               "the contact kinematics of builds before 2026-12-25 (lever arms R - d/2, normal damping at the "
+               "half-step velocity, no onset factor): to restart their checkpoints and reproduce their runs");
   examples::add_checkpoint_options(app, o.checkpoints,
                  "go on from a checkpoint of this program, with the same options (all but --threads, --progress-seconds and the checkpoint options are checked against the ones it was written with). It "
                  "holds the settled bed(s), the finished cases' results and the running case (study, curves, energy "
@@ -471,6 +477,7 @@ inline double default_headroom(const Options& o, double cloud) {
 
 inline scenes::SlotStudySettings study_settings(const Options& o) {
   scenes::SlotStudySettings ss;
+  ss.legacy_contact_kinematics = o.legacy_kinematics;
   scenes::SlotGeometry& g = ss.geometry;
   g.width = o.width;
   g.height = o.height;
@@ -926,6 +933,77 @@ namespace heat_study {
 /// folder (history.csv, porosity.csv, particles.pvd, gas.pvd, walls.vtp, temperature_*.png).
 /// `resume`: go on with the case of the checkpoint being restarted from, whose study is in
 /// `study` already.
+/// The flow zones of a case's last window (analysis/zones.hpp, against the plug flow's descent
+/// speed at the set rate and a solid fraction of 0.6): flow_zones.csv (per cell) and the shares.
+template <class P>
+std::string write_flow_zones(const std::string& dir, const analysis::SlabField& field, double rate, const P& p,
+                             const scenes::SlotGeometry& g) {
+  if (field.samples() == 0) return "flow zones: no window sampled";
+  double m = 0, v = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m += p.mass[i];
+    v += 4.0 / 3.0 * 3.141592653589793 * p.radius[i] * p.radius[i] * p.radius[i];
+  }
+  const double density = v > 0 ? m / v : 1.0;  // the burden's mean solid density
+  const double v_ref = analysis::mean_descent_speed(rate, density, g.width, g.depth, 0.6);
+  const analysis::FlowZones z(field, v_ref);
+  io::CsvWriter w(dir + "flow_zones.csv", {"x_m", "y_m", "zone"});
+  for (int j = 0; j < field.ny(); ++j)
+    for (int i = 0; i < field.nx(); ++i)
+      w.row((i + 0.5) * field.dx(), (j + 0.5) * field.dy(),
+            analysis::zone_name(static_cast<analysis::Zone>(z.map()[static_cast<std::size_t>(i + field.nx() * j)])));
+  std::ostringstream out;
+  out << "flow zones of the last window (plug speed " << io::format_number(1e3 * v_ref, 3) << " mm/s):";
+  std::size_t bed = 0;
+  for (int k = 1; k < analysis::zone_count; ++k) bed += z.count(static_cast<analysis::Zone>(k));
+  for (int k = 1; k < analysis::zone_count; ++k)
+    out << " " << analysis::zone_name(static_cast<analysis::Zone>(k)) << " "
+        << io::format_number(bed ? 100.0 * double(z.count(static_cast<analysis::Zone>(k))) / double(bed) : 0.0, 3) << " %";
+  return out.str();
+}
+
+/// Where the bonds are at the end of a case with a sticking law: per tenth of the bed's height,
+/// its particles, their mean temperature, the stuck contacts (by the lower particle) and the
+/// particles in clusters (sticking_profile.csv); returns the summary line.
+template <class S>
+std::string write_sticking_profile(const std::string& dir, const S& solver, const scenes::SlotGeometry&) {
+  const auto& p = solver.particles();
+  const auto& T = p.template get<field::Temperature>();
+  const double top = bed_top(solver);
+  const int bands = 10;
+  auto band = [&](std::size_t i) {
+    return std::clamp(static_cast<int>(std::floor(p.x[i].y / top * bands)), 0, bands - 1);
+  };
+  std::vector<double> n(bands, 0), t(bands, 0), stuck(bands, 0), clustered(bands, 0);
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  std::size_t walls = 0;
+  analysis::for_each_stuck(
+      solver, 0.0, [&](std::size_t i, std::size_t j) { pairs.emplace_back(i, j); }, [&](std::size_t, std::size_t) { ++walls; });
+  analysis::DisjointSets sets(p.size());
+  for (const auto& [i, j] : pairs) {
+    sets.unite(i, j);
+    if (p.x[i].y >= 0 || p.x[j].y >= 0) stuck[band(p.x[i].y < p.x[j].y ? i : j)] += 1;
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i].y < 0) continue;  // the troughs
+    const int b = band(i);
+    n[b] += 1;
+    t[b] += T[i];
+    if (sets.size_of(i) > 1) clustered[b] += 1;
+  }
+  io::CsvWriter w(dir + "sticking_profile.csv", {"y_lo_m", "y_hi_m", "particles", "mean_T_K", "stuck_contacts",
+                                                 "particles_in_clusters", "clustered_share"});
+  for (int b = 0; b < bands; ++b)
+    w.row(b * top / bands, (b + 1) * top / bands, n[b], n[b] > 0 ? t[b] / n[b] : std::nan(""), stuck[b], clustered[b],
+          n[b] > 0 ? clustered[b] / n[b] : 0.0);
+  const analysis::StickingStats ss = analysis::cluster_stats(p.size(), pairs, walls);
+  std::ostringstream out;
+  out << "sticking at the end: " << ss.stuck_contacts << " stuck contacts (+" << ss.stuck_wall_contacts
+      << " on walls), " << ss.clusters << " clusters, the largest " << ss.largest_cluster << " particles, "
+      << ss.particles_in_clusters << " of " << p.size() << " particles in clusters";
+  return out.str();
+}
+
 /// The discharged particles' thermal histories of a case (its discharged_particles.csv, which a
 /// restarted case goes on writing): discharged_particles.png (highest temperature against residence
 /// time, the initial fill apart from the charged particles), and a summary line per cohort.
@@ -1004,7 +1082,9 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
                             {g.width, g.height, g.depth});
   // each discharged particle's highest temperature, time above --above and residence
   analysis::ThermalHistory histories(o.above);
-  std::uint64_t stays_bytes = 0;
+  std::uint64_t stays_bytes = 0, sticking_bytes = 0;
+  using SolverOf = std::remove_cvref_t<decltype(solver)>;
+  constexpr bool bonds = SolverOf::law_type::has_cohesion_history;  // a sticking law: its measures too
   if (resume) {
     auto in = run.checkpoints->restart()->section("app:case");
     c = load_case(in);
@@ -1014,7 +1094,7 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     field.load(in);
     if (in.left() > 0) {  // written from 2026-12-25 on; an older case's histories start at the restart
       histories.load(in);
-      in.get(stays_bytes);
+      in.get(stays_bytes, sticking_bytes);
     }
     in.finish();
   } else {
@@ -1070,6 +1150,13 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
                             ? io::CsvWriter(dir + "discharged_particles.csv", stays_header, io::CsvWriter::Resume{stays_bytes})
                             : io::CsvWriter(dir + "discharged_particles.csv", stays_header);
   if (!histories.started()) histories.observe(p, solver.time());  // the bed now is the initial fill
+  std::optional<io::CsvWriter> sticking_csv;
+  if constexpr (bonds) {
+    const std::vector<std::string> h = {"time_s", "time_since_gas_s", "stuck_contacts", "stuck_wall_contacts",
+                                        "clusters", "largest_cluster", "particles_in_clusters", "particles", "max_T_K"};
+    if (sticking_bytes > 0) sticking_csv.emplace(dir + "sticking.csv", h, io::CsvWriter::Resume{sticking_bytes});
+    else sticking_csv.emplace(dir + "sticking.csv", h);
+  }
   // while the case runs, it is in every checkpoint
   run.checkpoints->add("case", [&](io::CheckpointWriter& w) {
     io::PrefixedWriter pw(w, "case.");
@@ -1084,7 +1171,8 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     gas_series.save(out);
     field.save(out);
     histories.save(out);
-    out.put(static_cast<std::uint64_t>(stays.bytes()));
+    out.put(static_cast<std::uint64_t>(stays.bytes()),
+            static_cast<std::uint64_t>(sticking_csv ? sticking_csv->bytes() : 0));
     cs.wall_s = wall_before;
   });
   struct Unregister {
@@ -1143,6 +1231,11 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
     hist.row(t, t - c.t_gas_on, c.T_mean.back(), c.T_centre.back(), c.T_outer.back(), p.size(),
              study.screws().discharged_mass(), c.rate * (t - c.t_discharge), gr.inlet_mass_flow, out_T,
              h.rate.convection, h.conduction(), h.rate.radiation, gr.iterations);
+    if constexpr (bonds) {
+      const analysis::StickingStats ss = analysis::sticking(solver);
+      sticking_csv->row(t, t - c.t_gas_on, ss.stuck_contacts, ss.stuck_wall_contacts, ss.clusters, ss.largest_cluster,
+                        ss.particles_in_clusters, p.size(), *std::max_element(T.begin(), T.end()));
+    }
   };
   std::cout << "case " << c.label << ": " << steps << " steps from t = " << io::format_number(c.t_discharge, 4)
             << " s to " << io::format_number(o.end_time, 4) << " s, hot gas from t = " << io::format_number(c.t_gas_on, 4)
@@ -1193,6 +1286,8 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   run.steps_before += full_end - first;
   stays.flush();
   std::cout << "case " << c.label << ": " << particle_histories(dir, o, c.label) << "\n";
+  std::cout << "case " << c.label << ": " << write_flow_zones(dir, field, c.rate, p, g) << "\n";
+  if constexpr (bonds) std::cout << "case " << c.label << ": " << write_sticking_profile(dir, solver, g) << "\n";
   c.t_end = solver.time();
   c.particles_end = p.size();
   c.ore_end = static_cast<std::size_t>(std::count(p.material.begin(), p.material.end(), 0u));
@@ -1493,7 +1588,8 @@ inline void print_settings(std::ostream& out, const CLI::App& app, const Options
       {"--checkpoint-wall", num(o.checkpoints.wall)}, {"--checkpoint", o.checkpoints.file(o.out)},
       {"--method", o.method}, {"--record-start", num(o.record_start)}, {"--record-length", num(o.record_length)},
       {"--frame-interval", num(o.frame)}, {"--refine", std::to_string(o.refine)},
-      {"--replay-substeps", std::to_string(o.replay_substeps)}, {"--replay-order", o.replay_order}};
+      {"--replay-substeps", std::to_string(o.replay_substeps)}, {"--replay-order", o.replay_order},
+      {"--above", examples::nums(o.above)}, {"--history-every", num(o.history_every)}};
   values.insert(values.end(), extra.begin(), extra.end());
   examples::add_checkpoint_settings(values, o.checkpoints);
   examples::print_settings(out, app, examples::checked_before_pour(program), values, o.budget.chosen());
@@ -1510,8 +1606,11 @@ inline std::string rate_label(const Options& o, std::size_t k) {
 
 /// Every rate of the options from copies of one settled bed (`base`): the cases differ by
 /// their rate alone, not by the randomness of a pour, and the pour and settle run once.
+/// Each rate of --rates from a copy of `base`; `setup` changes each copy before it runs (the
+/// sticking study's law).
 template <class StudyT>
-std::vector<CaseResult> run_rates(const StudyT& base, Run& run, const std::string& burden, const std::string& prefix) {
+std::vector<CaseResult> run_rates(const StudyT& base, Run& run, const std::string& burden, const std::string& prefix,
+                                  const std::type_identity_t<std::function<void(StudyT&)>>& setup = {}) {
   std::vector<CaseResult> out;
   Checkpoints& ck = *run.checkpoints;
   for (std::size_t k = 0; k < run.o.rates.size(); ++k) {
@@ -1529,6 +1628,7 @@ std::vector<CaseResult> run_rates(const StudyT& base, Run& run, const std::strin
       continue;
     }
     StudyT s(base, run.o.rates[k]);
+    if (setup) setup(s);
     const bool resume = ck.resumes_case(index);
     if (resume) {
       const io::PrefixedReader r(*ck.restart(), "case.");

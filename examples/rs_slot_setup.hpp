@@ -68,6 +68,7 @@ struct Options {
   std::string out = "rs_slot_out";
   double progress_seconds = 5;
   bool check_options = false;  // --check-options: check and print the settings, do not run
+  bool legacy_kinematics = false;  // --legacy-kinematics (Settings::legacy_contact_kinematics)
   std::set<std::string> named;  ///< the options on the command line: a refusal names one of them
   ::examples::CheckpointOptions checkpoints;
   ::examples::OptionValues run_options;  ///< as parsed: what a checkpoint records, a restart compares
@@ -669,6 +670,7 @@ inline std::string write_tracers(const std::string& out, const analysis::Tracers
 /// The slot study's settings the options give (the inlets closed: opened after settling).
 inline scenes::SlotStudySettings study_settings(const Options& o) {
   scenes::SlotStudySettings ss;
+  ss.legacy_contact_kinematics = o.legacy_kinematics;
   scenes::SlotGeometry& g = ss.geometry;
   g.width = o.width;
   g.height = o.height;
@@ -813,6 +815,9 @@ inline void add_options(CLI::App& app, Options& o) {
   app.add_flag("--check-options", o.check_options,
                "check the options (each its own range, then those that depend on others), print the settings a run "
                "would use, and exit without running: 0 if they are fine");
+  app.add_flag("--legacy-kinematics", o.legacy_kinematics,
+               "the contact kinematics of builds before 2026-12-25 (lever arms R - d/2, normal damping at the "
+               "half-step velocity, no onset factor): to restart their checkpoints and reproduce their runs");
 }
 
 /// --check-options: the resolved settings, each by its option (examples::print_settings).

@@ -68,6 +68,11 @@ struct Settings {
                                     ///< every slot of the law allows it; false: one pair at a time (the
                                     ///< same forces to round-off, for checks)
   heat::Settings heat;              ///< read only by a model with heat transfer
+  /// The contact kinematics of builds before 2026-12-25 (dde0cf1): lever arms R - d/2 whatever
+  /// the stiffnesses, the normal damping at the half-step velocity, no onset factor (first order
+  /// in dt for heavily damped contacts; docs/accuracy.md). For restarting those builds' checkpoints
+  /// and reproducing their runs to round-off.
+  bool legacy_contact_kinematics = false;
   bool echo_warnings = true;        ///< also print each warning to std::cerr as it is raised
                                     ///< (Solver::warnings() keeps them all either way)
 
@@ -280,6 +285,7 @@ class Solver {
     const NearestImage image(settings_.box);
     double disp2 = 0.0;
     kick_.resize(p_.size());
+    const bool predict = !settings_.legacy_contact_kinematics;
 #if BURDEN_OMP
 #pragma omp parallel for schedule(static) reduction(max : disp2) if (par) num_threads(threads_used())
 #endif
@@ -290,7 +296,7 @@ class Solver {
         continue;
       }
       const Vec3 k = h * (im * total_force(i) + g);
-      kick_[i] = k;
+      kick_[i] = predict ? k : Vec3{};
       p_.v[i] += k;
       p_.w[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
       p_.x[i] += dt * p_.v[i];
@@ -473,6 +479,15 @@ class Solver {
   const MaterialTable& materials() const noexcept { return materials_; }
   const Walls& walls() const noexcept { return walls_; }
   const law_type& law() const noexcept { return law_; }
+  /// Replace the contact law's own parameters mid-run (copies of one settled bed run with other
+  /// laws): the per-pair table and the time-step analysis follow; the contact histories are kept.
+  void set_law(law_type law) {
+    law_ = std::move(law);
+    if (prepared_) {
+      build_pair_table();
+      analyse_time_step();
+    }
+  }
   const NeighborList<history_type>& neighbors() const noexcept { return lists_; }
   double time() const noexcept { return time_; }
   std::uint64_t step_count() const noexcept { return step_; }
@@ -816,7 +831,9 @@ class Solver {
       for (std::size_t b = 0; b < nm; ++b) {
         const MaterialPair m = materials_.pair(a, b);
         pair_tab_[a * nm + b] = law_.pair(m);
-        share_tab_[a * nm + b] = m.share;
+        if constexpr (requires { pair_tab_[0].n.onset; })  // the normal law's onset factor
+          pair_tab_[a * nm + b].n.onset = !settings_.legacy_contact_kinematics;
+        share_tab_[a * nm + b] = settings_.legacy_contact_kinematics ? 0.5 : m.share;
       }
   }
 
@@ -1333,8 +1350,9 @@ class Solver {
   void fill_kicks(std::size_t from) {
     const double h = 0.5 * settings_.dt;
     kick_.resize(p_.size());
+    const bool predict = !settings_.legacy_contact_kinematics;
     for (std::size_t i = from; i < p_.size(); ++i)
-      kick_[i] = p_.inv_mass[i] == 0.0 ? Vec3{} : h * (p_.inv_mass[i] * total_force(i) + settings_.gravity);
+      kick_[i] = !predict || p_.inv_mass[i] == 0.0 ? Vec3{} : h * (p_.inv_mass[i] * total_force(i) + settings_.gravity);
   }
 
   void compute_forces() {

@@ -230,7 +230,9 @@ TEST_CASE("checkpoint versions: files of version 1 written by build 8427580 load
   SECTION("the slot with gas and every heat mechanism") {
     scenes::CentralBand band;
     band.width = 0.25;
-    HotStudy s(tiny_settings(60, 50), tiny_materials(), band);
+    auto ss = tiny_settings(60, 50);
+    ss.legacy_contact_kinematics = true;  // that build's kinematics: what is compared is the loading
+    HotStudy s(ss, tiny_materials(), band);
     const io::CheckpointReader r(dir + "hot_slot.ckpt");
     CHECK(r.version() == 1);
     CHECK(r.writer().empty());
@@ -245,7 +247,9 @@ TEST_CASE("checkpoint versions: files of version 1 written by build 8427580 load
     compare(s, read_reference(dir + "hot_slot_after_1000.csv"), 1e-6, 1e-4, 0.05);
   }
   SECTION("a DEM-only slot") {
-    ColdStudy s(tiny_settings(60, 50), tiny_materials());
+    auto ss = tiny_settings(60, 50);
+    ss.legacy_contact_kinematics = true;
+    ColdStudy s(ss, tiny_materials());
     io::load_checkpoint(dir + "cold_slot.ckpt", s);
     compare(s, read_reference(dir + "cold_slot_at_checkpoint.csv"), 0, 0, 0);
     discharge(s, 1000);  // today to the bit where that build went

@@ -100,6 +100,7 @@ TEST_CASE("stiff: auto dt accounts for the design impact speed", "[stiff][contac
     st.design_impact_speed = v;
     Solver<Dem> s(table(material(1e7, 2500)), Walls{}, st);
     s.add_particle({{0.2, 0.5, 0.5}, R, 0});
+    s.add_particle({{0.6, 0.5, 0.5}, R, 0});  // a pair that can meet: its contact time bounds dt
     s.prepare();
     return s.settings().dt;
   };

@@ -50,8 +50,9 @@ BURDEN_INLINE R onset_factor(const BasicGeometry<R>& g) noexcept {
 struct HertzDamped {
   static constexpr std::string_view name = "hertz_damped";
   struct Pair {
-    double E_star;  ///< Pa
-    double c_n;     ///< -
+    double E_star;      ///< Pa
+    double c_n;         ///< -
+    bool onset = true;  ///< onset_factor on the dashpot (Settings::legacy_contact_kinematics: false)
   };
   Pair pair(const MaterialPair& m) const { return {m.E_star, hertz_damping_from_restitution(m.restitution)}; }
 
@@ -59,7 +60,8 @@ struct HertzDamped {
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R a = lanes::sqrt(g.r_eff * g.overlap);             // contact radius
     const R elastic = (4.0 / 3.0) * p.E_star * a * g.overlap; // = 4/3 E* sqrt(R*) d^1.5
-    const R damp = p.c_n * lanes::sqrt(6.0 * g.m_eff * p.E_star * a) * onset_factor<1, 4>(g);  // ~ d^(1/4)
+    R damp = p.c_n * lanes::sqrt(6.0 * g.m_eff * p.E_star * a);
+    if (p.onset) damp *= onset_factor<1, 4>(g);  // the dashpot ~ d^(1/4)
     const R total = elastic - damp * g.v_n;
     return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
@@ -101,8 +103,9 @@ struct LinearSpringDashpot {
   double stiffness = 1.0e5;  ///< k_n, N/m
 
   struct Pair {
-    double k_n;   ///< N/m
-    double zeta;  ///< damping ratio, -
+    double k_n;         ///< N/m
+    double zeta;        ///< damping ratio, -
+    bool onset = true;  ///< onset_factor on the dashpot (Settings::legacy_contact_kinematics: false)
   };
   Pair pair(const MaterialPair& m) const {
     require("LinearSpringDashpot.stiffness", stiffness, Range::positive(), "N/m");
@@ -111,7 +114,9 @@ struct LinearSpringDashpot {
   template <class R>
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R elastic = p.k_n * g.overlap;
-    const R total = elastic - 2.0 * p.zeta * lanes::sqrt(p.k_n * g.m_eff) * onset_factor<0, 1>(g) * g.v_n;
+    R damp = 2.0 * p.zeta * lanes::sqrt(p.k_n * g.m_eff);
+    if (p.onset) damp *= onset_factor<0, 1>(g);  // the dashpot jumps at first touch
+    const R total = elastic - damp * g.v_n;
     return {elastic, lanes::select(total > 0.0, total, 0.0), lanes::sqrt(g.r_eff * g.overlap)};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept { return 0.5 * p.k_n * g.overlap * g.overlap; }
@@ -136,6 +141,7 @@ struct HertzScaledSpring {
   double damping = 50;     ///< gamma_n
   struct Pair {
     double k_n, gamma_n;
+    bool onset = true;  ///< onset_factor on the dashpot (Settings::legacy_contact_kinematics: false)
   };
   Pair pair(const MaterialPair&) const {
     require("HertzScaledSpring.stiffness", stiffness, Range::positive());
@@ -146,7 +152,9 @@ struct HertzScaledSpring {
   BURDEN_INLINE BasicNormalForce<R> operator()(const Pair& p, const BasicGeometry<R>& g) const noexcept {
     const R a = lanes::sqrt(g.r_eff * g.overlap);
     const R elastic = a * p.k_n * g.overlap;
-    const R total = elastic - a * g.m_eff * p.gamma_n * onset_factor<1, 2>(g) * g.v_n;  // ~ d^(1/2)
+    R damp = a * g.m_eff * p.gamma_n;
+    if (p.onset) damp *= onset_factor<1, 2>(g);  // the dashpot ~ d^(1/2)
+    const R total = elastic - damp * g.v_n;
     return {elastic, lanes::select(total > 0.0, total, 0.0), a};
   }
   double potential(const Pair& p, const Geometry& g) const noexcept {

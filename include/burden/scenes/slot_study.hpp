@@ -31,6 +31,7 @@ struct Species {
 
 struct SlotStudySettings {
   SlotGeometry geometry;
+  bool legacy_contact_kinematics = false;  ///< Settings::legacy_contact_kinematics
   std::vector<Species> species{{25000, 0.06, 0}};  ///< poured interleaved, in proportion to their counts
   double dt = 7.5e-5;              ///< s (the thesis's)
   double settle_time = 3.0;        ///< s, the longest settling before discharge
@@ -74,6 +75,7 @@ inline Settings study_solver_settings(const SlotStudySettings& s) {
   st.design_impact_speed = std::sqrt(2 * 9.81 * s.geometry.height);  // a fall from the top of the bed
   st.heat = s.heat;
   st.heat.initial_temperature = s.feed_temperature;
+  st.legacy_contact_kinematics = s.legacy_contact_kinematics;
   return st;
 }
 
@@ -158,7 +160,9 @@ class SlotStudy {
   static constexpr bool has_gas = solver_type::has_gas;
   static constexpr bool has_heat = solver_type::has_heat;
 
-  SlotStudy(SlotStudySettings s, MaterialTable materials, Pattern pattern = {})
+  /// `law`: the contact law's own parameters (a sticking bond's constants, a linear stiffness).
+  SlotStudy(SlotStudySettings s, MaterialTable materials, Pattern pattern = {},
+            typename solver_type::law_type law = {})
       : s_(std::move(s)), pattern_(pattern), screws_(s_.geometry, s_.discharge_rate, s_.along_screw),
         charger_(s_.geometry, s_.seed + 1, pattern) {
     s_.validate();
@@ -166,9 +170,9 @@ class SlotStudy {
     charger_.feed_temperature = s_.feed_temperature;
     if constexpr (has_gas)
       solver_ = std::make_unique<solver_type>(std::move(materials), s_.geometry.walls(), st,
-                                              detail::study_coupling<typename solver_type::coupling_type>(s_, st));
+                                              detail::study_coupling<typename solver_type::coupling_type>(s_, st), law);
     else
-      solver_ = std::make_unique<solver_type>(std::move(materials), s_.geometry.walls(), st);
+      solver_ = std::make_unique<solver_type>(std::move(materials), s_.geometry.walls(), st, law);
   }
 
   /// A copy of `other`'s whole state (the solver's particles, contacts, gas and heat; the
