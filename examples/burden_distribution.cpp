@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
   o.named = examples::named_options(app);
-  try {
+  return guarded_main("burden_distribution", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
@@ -151,11 +151,5 @@ int main(int argc, char** argv) {
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
     return 0;
-  } catch (const Stopped& s) {
-    std::cout << "\nburden_distribution: " << s.message << "\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "burden_distribution: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

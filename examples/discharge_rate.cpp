@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
   o.named = examples::named_options(app);
-  try {
+  return guarded_main("discharge_rate", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
     examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "discharge_rate");
     apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
@@ -121,11 +121,5 @@ int main(int argc, char** argv) {
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
     return 0;
-  } catch (const Stopped& s) {
-    std::cout << "\ndischarge_rate: " << s.message << "\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "discharge_rate: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -1604,6 +1604,21 @@ inline std::string rate_label(const Options& o, std::size_t k) {
   return s;
 }
 
+/// A heat driver's body with the handling every driver shares: a clean stop (Stopped: the
+/// checkpoint and its message) exits 0, an error is printed with the program's name and exits 1.
+template <class Body>
+int guarded_main(const std::string& program, Body&& body) {
+  try {
+    return body();
+  } catch (const Stopped& s) {
+    std::cout << "\n" << program << ": " << s.message << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 /// Every rate of the options from copies of one settled bed (`base`): the cases differ by
 /// their rate alone, not by the randomness of a pour, and the pour and settle run once.
 /// Each rate of --rates from a copy of `base`; `setup` changes each copy before it runs (the

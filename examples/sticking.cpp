@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
   o.named = examples::named_options(app);
-  try {
+  return guarded_main("sticking", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
     examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "sticking");
     apply_preset(o, {18.07}, 120.0, 12.0);
@@ -188,14 +188,9 @@ int main(int argc, char** argv) {
       << "  output: " << o.out
       << "/ (sticking.png, sticking_flow.png, summary.csv, summary.txt; per case: sticking.csv, "
          "sticking_profile.csv, flow_zones.csv, discharged_particles.csv, history.csv, particles.pvd, gas.pvd)\n";
+    s << accuracy_block(base.solver(), o, wall_s);
     std::cout << s.str();
     std::ofstream(out + "summary.txt") << s.str();
     return 0;
-  } catch (const Stopped& s) {
-    std::cout << "\nsticking: " << s.message << "\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "sticking: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -33,19 +33,26 @@ double wall_dt(double R) {
   const double mass = m.density * 4.0 / 3.0 * 3.141592653589793 * R * R * R;
   return law.contact_time(law.pair(mix(m, m)), mass, R, 5.0) / 32.0;
 }
+/// A sphere-on-a-floor scene: one material, the plane y = 0, a 2 m box, warnings not echoed.
+struct FloorScene {
+  MaterialTable mt;
+  Walls walls;
+  Settings st;
+  explicit FloorScene(double dt) {
+    mt.add(stone());
+    walls.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
+    st.box.lo = {-1, -1, -1};
+    st.box.hi = {1, 1, 1};
+    st.dt = dt;
+    st.echo_warnings = false;
+  }
+};
 }  // namespace
 
 TEST_CASE("User API: the time-step analysis counts only pairs that can meet", "[core][user_api]") {
   const double R = 0.03;
-  MaterialTable mt;
-  mt.add(stone());
-  Walls w;
-  w.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
-  Settings st;
-  st.box.lo = {-1, -1, -1};
-  st.box.hi = {1, 1, 1};
-  st.dt = wall_dt(R);
-  st.echo_warnings = false;
+  const FloorScene f(wall_dt(R));
+  const auto& [mt, w, st] = f;
   {  // one sphere: only sphere-wall contacts exist, and they have 32 steps
     Solver<Dem> s(mt, w, st);
     s.add_particle({{0, 0.5, 0}, R, 0});
@@ -105,16 +112,8 @@ TEST_CASE("User API: a particle is found by its permanent id through sorting and
 }
 
 TEST_CASE("User API: the current contacts with their overlaps, by id", "[core][user_api]") {
-  MaterialTable mt;
-  mt.add(stone());
-  Walls w;
-  w.add(PlaneWall{{0, 0, 0}, {0, 1, 0}, 0});
-  Settings st;
-  st.box.lo = {-1, -1, -1};
-  st.box.hi = {1, 1, 1};
-  st.dt = 1e-6;
-  st.echo_warnings = false;
-  Solver<Dem> s(mt, w, st);
+  const FloorScene f(1e-6);
+  Solver<Dem> s(f.mt, f.walls, f.st);
   const double R = 0.03;
   s.add_particle({{0, R - 1e-4, 0}, R, 0});            // id 0 on the floor, 0.1 mm deep
   s.add_particle({{0, 3 * R - 3e-4, 0}, R, 0});        // id 1 on top of it, 0.2 mm deep
