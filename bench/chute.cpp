@@ -82,6 +82,9 @@ void race(const char* label, const std::vector<Atom>& atoms, Box box, typename M
   s.max_initial_overlap = 1.0;  // a snapshot of a flowing chute
   s.check_time_step = false;    // lj units, LAMMPS's own dt
   s.keep_state_every = 0;
+  // LAMMPS's kinematics: its dashpots read the half-step velocity and its torque arm is R - d/2
+  // (docs/model.md); burden's second-order damping would be other physics in the race
+  s.legacy_contact_kinematics = true;
   Solver<Model> solver(mats, Walls{}, s, law);
   for (const Atom& a : atoms) solver.add_particle({a.x, 0.5 * a.d, 0, a.type == 2 ? Vec3{} : a.v, a.type == 2 ? Vec3{} : a.w, a.type == 2});
   solver.prepare();
