@@ -71,7 +71,8 @@ struct Settings {
   /// The contact kinematics of builds before 2026-12-25 (dde0cf1): lever arms R - d/2 whatever
   /// the stiffnesses, the normal damping at the half-step velocity, no onset factor (first order
   /// in dt for heavily damped contacts; docs/accuracy.md). For restarting those builds' checkpoints
-  /// and reproducing their runs to round-off.
+  /// and reproducing their runs to round-off, and for LAMMPS's conventions (its granular pair
+  /// styles damp with the half-step velocity and turn about R - d/2).
   bool legacy_contact_kinematics = false;
   bool echo_warnings = true;        ///< also print each warning to std::cerr as it is raised
                                     ///< (Solver::warnings() keeps them all either way)
