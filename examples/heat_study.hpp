@@ -1021,6 +1021,7 @@ inline std::string particle_histories(const std::string& dir, const Options& o, 
   }
   io::LinePlot plot(760, 480);
   plot.title(label + ": discharged particles").x_label("residence time, s").y_label("highest temperature, C");
+  plot.legend(io::Corner::bottom_right);  // the hot stays crowd the top
   for (const bool fill : {true, false}) {
     std::vector<double> x, y;
     for (const auto& st : stays)
