@@ -18,14 +18,7 @@ int main(int argc, char** argv) {
   o.out = "discharge_rate_out";
   CLI::App app{"discharge_rate: heat transfer in the COREX reduction-shaft slot at several discharge rates (thesis ch. 5)"};
   add_options(app, o);
-  app.add_option("--rates", o.rates,
-                 "discharge rates of both screws together, kg/s, comma-separated (default: the thesis's "
-                 "18.07,16.07,15.22,13.77 x width / 3 m)")
-      ->delimiter(',')->check(examples::positive("kg/s"));
-  app.add_option("--band-width", o.given.band_width,
-                 "central region of the centre/outer curves, m (default: the coal's share of the burden volume x "
-                 "width), less than the width")
-      ->check(examples::positive("m"));
+  add_rate_options(app, o, "the thesis's 18.07,16.07,15.22,13.77 x width / 3 m");
   CLI11_PARSE(app, argc, argv);
   o.run_options = examples::run_options(app);
   o.named = examples::named_options(app);

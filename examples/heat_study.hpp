@@ -136,6 +136,18 @@ struct Options {
   double history_every = 0.05;  ///< s between observations of the particles' thermal histories
 };
 
+/// --rates (`rates_default`: what the driver runs without it) and --band-width, as discharge_rate
+/// and sticking take them.
+inline void add_rate_options(CLI::App& app, Options& o, const std::string& rates_default) {
+  app.add_option("--rates", o.rates,
+                 "discharge rates of both screws together, kg/s, comma-separated (default: " + rates_default + ")")
+      ->delimiter(',')->check(examples::positive("kg/s"));
+  app.add_option("--band-width", o.given.band_width,
+                 "central region of the centre/outer curves, m (default: the coal's share of the burden volume x "
+                 "width), less than the width")
+      ->check(examples::positive("m"));
+}
+
 /// The options every heat example shares, each number with its allowed range (option_checks.hpp);
 /// the caller adds its own (--rates, --band-width) and the rates' help.
 inline void add_options(CLI::App& app, Options& o) {

@@ -139,7 +139,10 @@ inline std::set<std::string> named_options(const CLI::App& app) {
 /// A list of numbers as --check-options prints it: "4.518,5".
 inline std::string nums(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + num(x);
+  for (double x : v) {
+    if (!s.empty()) s += ',';  // appended apart: g++ 12 warns (-Wrestrict, falsely) on "," + string
+    s += num(x);
+  }
   return s;
 }
 

@@ -84,12 +84,7 @@ int main(int argc, char** argv) {
   o.out = "sticking_out";
   CLI::App app{"sticking: what temperature-activated sticking does to the hot burden's flow (the thesis's subject)"};
   add_options(app, o);
-  app.add_option("--rates", o.rates,
-                 "discharge rates of both screws together, kg/s, comma-separated (default: the thesis's 18.07 x "
-                 "width / 3 m); each runs without and with the bonds")
-      ->delimiter(',')->check(examples::positive("kg/s"));
-  app.add_option("--band-width", o.given.band_width, "central region of the centre/outer curves, m")
-      ->check(examples::positive("m"));
+  add_rate_options(app, o, "the thesis's 18.07 x width / 3 m; each runs without and with the bonds");
   app.add_option("--bond-temperature", b.law.critical_temperature,
                  "T_c, K: necks grow only above it (950 C: where the sticking index of pellets rises, thesis ch. 2)")
       ->check(examples::positive("K"))->capture_default_str();
