@@ -51,8 +51,9 @@ TEST_CASE("stiff: E from 1e7 to 2e11 Pa with auto dt: restitution, bounded overl
       const double bound = hertz_max_overlap(E_star, R / 2, sphere_mass(2500, R) / 2, v);
       INFO("E " << E << " e " << e << " dt " << r.dt << " steps " << r.steps << " overlap/R " << r.max_overlap / R);
       CHECK(r.finite);
-      // restitution error below 1 % (2.5 % for e = 0.3: the dashpot sees the half-step velocity)
-      CHECK(std::abs(r.restitution - e) < (e < 0.5 ? 0.025 : 0.01) * e);
+      // restitution error below 1 % at every e (until 2026-12-25 the dashpot read the half-step
+      // velocity and e = 0.3 needed 2.5 %: docs/accuracy.md, "Restitution against the time step")
+      CHECK(std::abs(r.restitution - e) < 0.01 * e);
       CHECK(r.max_overlap <= 1.001 * bound);                  // the undamped Hertz bound
       CHECK(r.max_overlap > (e == 1.0 ? 0.99 : 0.5) * bound);
       CHECK(r.energy_max < 1.0 + 2e-3);                       // KE + elastic never grows
