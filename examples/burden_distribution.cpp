@@ -43,17 +43,11 @@ int main(int argc, char** argv) {
                  "72.3,24.1,20.66 x width / 3 m)")
       ->delimiter(',')->check(examples::positive("kg/s"));
   CLI11_PARSE(app, argc, argv);
-  o.run_options = examples::run_options(app);
-  o.named = examples::named_options(app);
   return guarded_main("burden_distribution", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
     if (burden != "central" && burden != "uniform" && burden != "both")
       throw ParameterError("burden", "parameter 'burden' = '" + burden + "' is not known; allowed: central, uniform, both");
-    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "burden_distribution");
-    apply_preset(o, {72.3, 24.1, 20.66}, 650.0, 5.0);
-    examples::record_error_budget(o.budget, o.run_options);
-    if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
-      std::cout << "burden_distribution: " << room << "\n";
+    settle_options(app, o, "burden_distribution", {72.3, 24.1, 20.66}, 650.0, 5.0);
     const scenes::CentralBand band{1, o.band_width, -1};
     band.validate(o.width);
     if (o.check_options) {  // the scenes built as the run builds them (the library's checks too), not poured

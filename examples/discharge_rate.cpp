@@ -20,15 +20,9 @@ int main(int argc, char** argv) {
   add_options(app, o);
   add_rate_options(app, o, "the thesis's 18.07,16.07,15.22,13.77 x width / 3 m");
   CLI11_PARSE(app, argc, argv);
-  o.run_options = examples::run_options(app);
-  o.named = examples::named_options(app);
   return guarded_main("discharge_rate", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
-    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "discharge_rate");
-    apply_preset(o, {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
-    examples::record_error_budget(o.budget, o.run_options);
-    if (const std::string room = keep_checkpoint_headroom(o); !room.empty())
-      std::cout << "discharge_rate: " << room << "\n";
+    settle_options(app, o, "discharge_rate", {18.07, 16.07, 15.22, 13.77}, 1000.0, 6.0);
     if (o.check_options) {  // the scene built as the run builds it (the library's checks too), not poured
       Study check(study_settings(o), materials(o));
       print_settings(std::cout, app, o, "discharge_rate");

@@ -1617,6 +1617,19 @@ inline std::string rate_label(const Options& o, std::size_t k) {
   return s;
 }
 
+/// The parsed options as every heat driver settles them: what the run records of them, the error
+/// budget a restart keeps, the preset (`thesis_rates`, its end time, the quick preset's), the
+/// budget's choice recorded, and a restart's headroom kept (said when it is).
+inline void settle_options(const CLI::App& app, Options& o, const std::string& program,
+                           std::vector<double> thesis_rates, double thesis_end_time, double quick_end_time) {
+  o.run_options = examples::run_options(app);
+  o.named = examples::named_options(app);
+  examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, program);
+  apply_preset(o, std::move(thesis_rates), thesis_end_time, quick_end_time);
+  examples::record_error_budget(o.budget, o.run_options);
+  if (const std::string room = keep_checkpoint_headroom(o); !room.empty()) std::cout << program << ": " << room << "\n";
+}
+
 /// A heat driver's body with the handling every driver shares: a clean stop (Stopped: the
 /// checkpoint and its message) exits 0, an error is printed with the program's name and exits 1.
 template <class Body>

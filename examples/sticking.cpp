@@ -97,13 +97,9 @@ int main(int argc, char** argv) {
   app.add_option("--bond-max-neck", b.law.max_neck_ratio, "the largest neck over 2 R*, in (0, 1]")
       ->check(examples::allowed(Range::left_open(0.0, 1.0)))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  o.run_options = examples::run_options(app);
-  o.named = examples::named_options(app);
   return guarded_main("sticking", [&]() -> int {
     const auto wall0 = std::chrono::steady_clock::now();
-    examples::error_budget_for_restart(o.budget, o.named, o.checkpoints.restart, "sticking");
-    apply_preset(o, {18.07}, 120.0, 12.0);
-    examples::record_error_budget(o.budget, o.run_options);
+    settle_options(app, o, "sticking", {18.07}, 120.0, 12.0);
     b.law.validate();
     contact::TemperatureBond off = b.law;
     off.bond_strength = 0.0;  // the necks grow, but hold nothing: the reference flow
