@@ -5,11 +5,13 @@
 // LAMMPS run right before or after on the same machine (docs/performance.md says how).
 //
 //   bench_chute [data.chute] [steps] [law...]   laws: lammps-hertz thesis hertz-mindlin-rolling
+// BURDEN_BENCH_COMPACT_BELOW sets Settings::compact_below (0: pairs in place, 2: always compacted).
 #include <burden/burden.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -85,6 +87,7 @@ void race(const char* label, const std::vector<Atom>& atoms, Box box, typename M
   // LAMMPS's kinematics: its dashpots read the half-step velocity and its torque arm is R - d/2
   // (docs/model.md); burden's second-order damping would be other physics in the race
   s.legacy_contact_kinematics = true;
+  if (const char* c = std::getenv("BURDEN_BENCH_COMPACT_BELOW")) s.compact_below = std::atof(c);  // 0 never, 2 always
   Solver<Model> solver(mats, Walls{}, s, law);
   for (const Atom& a : atoms) solver.add_particle({a.x, 0.5 * a.d, 0, a.type == 2 ? Vec3{} : a.v, a.type == 2 ? Vec3{} : a.w, a.type == 2});
   solver.prepare();

@@ -3,7 +3,8 @@
 // ns per particle-step and as a ratio to a memory-bandwidth floor measured in the same run:
 // floor = (essential particle bytes + essential pair bytes of one step) / streaming bandwidth.
 //
-//   bench_slot_bed [--benchmark_filter=SlotBed] ; BURDEN_BENCH_PARTICLES=5000 for a smaller bed
+//   bench_slot_bed [--benchmark_filter=SlotBed] ; BURDEN_BENCH_PARTICLES=5000 for a smaller bed;
+//   BURDEN_BENCH_COMPACT_BELOW sets Settings::compact_below (0: pairs in place, 2: always compacted)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -68,6 +69,7 @@ void BM_SlotBed(benchmark::State& state) {
   set.dt = s.dt;
   set.max_initial_overlap = 0.5;  // a settled bed under load
   set.threads = static_cast<int>(state.range(0));
+  if (const char* c = std::getenv("BURDEN_BENCH_COMPACT_BELOW")) set.compact_below = std::atof(c);  // 0 never, 2 always
   Solver<Model> solver(bench::thesis_materials(), g.walls(), set);
   for (std::size_t i = 0; i < bed.x.size(); ++i) solver.add_particle({bed.x[i], bed.r[i], 0});
   solver.run(200);  // let the contact history build up

@@ -67,6 +67,12 @@ struct Settings {
   bool simd = true;                 ///< contact forces a vector of pairs at a time (core/lanes.hpp) where
                                     ///< every slot of the law allows it; false: one pair at a time (the
                                     ///< same forces to round-off, for checks)
+  /// The force pass gathers the touching pairs first (and runs the law on them alone) while the
+  /// last step's contacts are under this fraction of the listed pairs; above it, it runs the
+  /// listed pairs in place. The forces are the same to the bit either way; only the speed
+  /// differs (docs/performance.md: a dilute chute 1.2-1.7 times faster compacted, a settled bed
+  /// 10-25 % slower). 0: never compact; above 1: always.
+  double compact_below = 0.6;
   heat::Settings heat;              ///< read only by a model with heat transfer
   /// The contact kinematics of builds before 2026-12-25 (dde0cf1): lever arms R - d/2 whatever
   /// the stiffnesses, the normal damping at the half-step velocity, no onset factor (first order
@@ -86,6 +92,7 @@ struct Settings {
     require("max_initial_overlap", max_initial_overlap, Range::closed(0.0, 1.0));
     require("sort_every", sort_every, Range::closed(0, 1e9));
     require("threads", threads, Range::closed(0, 4096));
+    require("compact_below", compact_below, Range::non_negative());
     heat.validate();
   }
 };
@@ -1090,23 +1097,35 @@ class Solver {
   }
 
   // ---- the contact forces: two passes (docs/design.md, "Data layout and the step") ----
-  // 1. over the listed pairs, a batch of lanes::width<R> at a time (contiguous k, any owners):
-  //    geometry and law per lane, each pair's force and its torques on i and j into pair_out_,
-  //    the histories updated; 2. per particle, its pairs' forces summed in one fixed order (its own
-  //    pairs, then those it is the partner of). No pair writes another's slot and no particle
-  //    another's, so threads share nothing, and the forces do not depend on the thread count.
+  // 1. over the listed pairs, a chunk at a time: (a) which touch (a distance test, lanes wide),
+  //    their list positions compacted in list order, the others' histories cleared; (b) the
+  //    touching ones a batch of lanes::width<R> at a time (any owners): geometry and law per lane,
+  //    each pair's force and its torques on i and j into pair_out_, the histories updated;
+  //    2. per particle, its pairs' forces summed in one fixed order (its own pairs, then those it
+  //    is the partner of). No pair writes another's slot and no particle another's, so threads
+  //    share nothing, and the forces do not depend on the thread count. Compacting first keeps
+  //    the law's lanes full where most listed pairs are apart (a dilute flow lists ~3 for each
+  //    contact), and a pair's lane does not change its arithmetic.
 
   /// Whether the lane path is compiled: every slot of the law runs on lanes::Lane.
   static constexpr bool lane_law = lanes::width<lanes::Lane> > 1 && law_type::template runs_on<lanes::Lane>;
 
-  /// Per pair: the force on i and the torques on i and j. Blocks of W pairs (the pass's lane
-  /// count), each block 9 rows of W: a batch stores whole vectors, and pass 2 finds one pair's 9
-  /// values in one block of 9 W doubles (adjacent cache lines) rather than in 9 distant rows.
+  /// Per touching pair: the force on i and the torques on i and j. Blocks of W results (the
+  /// pass's lane count), each block 9 rows of W: a batch stores whole vectors, and pass 2 finds one
+  /// pair's 9 values in one block of 9 W doubles (adjacent cache lines) rather than in 9 distant
+  /// rows. A chunk's results lie where its pairs start, compacted; `at_pair` says where each
+  /// listed pair's are, a pair that is apart pointing at one block of zeros past them all.
   struct PairOut {
     std::vector<double> data;
+    std::vector<std::uint32_t> at_pair;
+    std::uint32_t zero = 0;  ///< the zero block's position: a multiple of every pass's W
     void resize(std::size_t pairs) {
-      const std::size_t n = 9 * (pairs + lanes::width<lanes::Lane>);
+      constexpr std::size_t Wl = lanes::width<lanes::Lane>;
+      zero = static_cast<std::uint32_t>((pairs / Wl + 1) * Wl);
+      const std::size_t n = 9 * (static_cast<std::size_t>(zero) + Wl);
       if (data.size() < n) data.resize(n);
+      if (at_pair.size() < pairs) at_pair.resize(pairs);
+      std::fill_n(data.begin() + 9 * static_cast<std::ptrdiff_t>(zero), 9 * Wl, 0.0);
     }
     /// Component c of pair k in a layout of W lanes.
     template <std::size_t W>
@@ -1115,34 +1134,73 @@ class Solver {
     }
   };
 
-  /// Pass 1 for the batch of pairs k0 .. k0 + width<R> (the list's last batch may be shorter).
+  /// Pass 1a for the listed pairs k0 .. k1 (one chunk): the touching ones' list positions to sel,
+  /// in list order; at_pair of each pair: base + its rank among them, or the zero block. A pair
+  /// that is apart starts afresh (its history cleared). Returns how many touch.
   template <class R>
-  BURDEN_INLINE void pair_batch(std::size_t k0, ContactStats& st) noexcept {
+  BURDEN_INLINE std::size_t touching(std::size_t k0, std::size_t k1, std::size_t base, std::uint32_t* sel) noexcept {
+    constexpr std::size_t W = lanes::width<R>;
+    const NearestImage image(settings_.box);
+    std::uint32_t* at = pair_out_.at_pair.data();
+    const std::uint32_t zero = pair_out_.zero;
+    std::size_t n = 0;
+    for (std::size_t k = k0; k < k1; k += W) {
+      const std::size_t valid = std::min(W, k1 - k);
+      std::uint32_t I[W], J[W];
+      for (std::size_t l = 0; l < W; ++l) {
+        const std::size_t kk = k + (l < valid ? l : valid - 1);
+        I[l] = lists_.owner[kk];
+        J[l] = lists_.partner[kk];
+      }
+      const BasicVec3<R> d = image(gather<R>(p_.x, J) - gather<R>(p_.x, I));
+      const R rs = gather<R>(p_.radius, I) + gather<R>(p_.radius, J);
+      const unsigned m = lanes::bits(norm2(d) < rs * rs);
+      for (std::size_t l = 0; l < valid; ++l) {  // no branch: which lanes touch is unpredictable
+        const unsigned t = m >> l & 1u;
+        sel[n] = static_cast<std::uint32_t>(k + l);
+        at[k + l] = t ? static_cast<std::uint32_t>(base + n) : zero;
+        n += t;
+      }
+      if constexpr (law_type::has_history) {
+        for (unsigned apart = ~m & ((1u << valid) - 1u); apart != 0; apart &= apart - 1u) {
+          const std::size_t kk = k + static_cast<std::size_t>(__builtin_ctz(apart));
+          if (!is_zero(lists_.history[kk])) lists_.history[kk] = history_type{};
+        }
+      }
+    }
+    return n;
+  }
+
+  /// Pass 1b for the touching pairs sel[0 .. valid) (valid <= width<R>; a short batch repeats its
+  /// last pair): their forces and torques to the block at `pos`, their histories updated. In
+  /// place (`Adjacent`), the pairs pos .. pos + valid, touching or not.
+  template <class R, bool Adjacent>
+  BURDEN_INLINE void pair_batch(const std::uint32_t* sel, std::size_t valid, std::size_t pos, ContactStats& st) noexcept {
     constexpr std::size_t W = lanes::width<R>;
     using V = BasicVec3<R>;
     using H = typename law_type::template HistoryOf<R>;
-    const std::size_t valid = std::min(W, lists_.pair_count() - k0);
-    std::uint32_t I[W], J[W];
+    std::uint32_t K[W], I[W], J[W];
     for (std::size_t l = 0; l < W; ++l) {
-      const std::size_t k = k0 + (l < valid ? l : valid - 1);  // short batch: repeat the last pair
-      I[l] = lists_.owner[k];
-      J[l] = lists_.partner[k];
+      const std::size_t c = l < valid ? l : valid - 1;
+      K[l] = Adjacent ? static_cast<std::uint32_t>(pos + c) : sel[c];
+      I[l] = lists_.owner[K[l]];
+      J[l] = lists_.partner[K[l]];
     }
     const NearestImage image(settings_.box);
     const V d = image(gather<R>(p_.x, J) - gather<R>(p_.x, I));
     const R ri = gather<R>(p_.radius, I), rj = gather<R>(p_.radius, J);
     const R rs = ri + rj, d2 = norm2(d);
-    auto touch = d2 < rs * rs;
+    auto touch = d2 < rs * rs;  // as pass 1a found (a pair it let through at round-off gets zeros)
     if constexpr (W > 1)
       if (valid < W) touch = touch && lanes::generate<R>([](std::size_t l) { return static_cast<double>(l); }) <
                                           static_cast<double>(valid);
     double* out[9];
-    for (int c = 0; c < 9; ++c) out[c] = pair_out_.data.data() + PairOut::template at<W>(k0, c);
-    if (!lanes::any(touch)) {
+    for (int c = 0; c < 9; ++c) out[c] = pair_out_.data.data() + PairOut::template at<W>(pos, c);
+    if (!lanes::any(touch)) {  // in place (below), or at round-off in pass 1a
       for (int c = 0; c < 9; ++c) lanes::store(R(0), out[c]);
       if constexpr (law_type::has_history)
         for (std::size_t l = 0; l < valid; ++l)
-          if (!is_zero(lists_.history[k0 + l])) lists_.history[k0 + l] = history_type{};
+          if (!is_zero(lists_.history[K[l]])) lists_.history[K[l]] = history_type{};
       return;
     }
     const std::size_t nm = materials_.size();
@@ -1160,9 +1218,10 @@ class Solver {
         pair_state(side_of<R>(I, ri), side_of<R>(J, rj), d, lanes::sqrt(d2), share, ai, aj);
     H h;
     if constexpr (std::is_same_v<R, double>) {
-      if constexpr (law_type::has_history) h = lists_.history[k0];
+      if constexpr (law_type::has_history) h = lists_.history[K[0]];
     } else if constexpr (law_type::has_history) {
-      contact::load_lanes<R>(&lists_.history[k0], valid, h);
+      if constexpr (Adjacent) contact::load_lanes<R>(&lists_.history[pos], valid, h);
+      else contact::load_lanes<R>(lists_.history.data.data(), K, valid, h);
     }
     contact::BasicResult<R> res;
     if (uniform) {
@@ -1194,8 +1253,9 @@ class Solver {
     lanes::store(ti.x, out[3]); lanes::store(ti.y, out[4]); lanes::store(ti.z, out[5]);
     lanes::store(tj.x, out[6]); lanes::store(tj.y, out[7]); lanes::store(tj.z, out[8]);
     if constexpr (law_type::has_history) {
-      if constexpr (std::is_same_v<R, double>) lists_.history[k0] = touch ? h : history_type{};
-      else contact::store_lanes<R>(h, touch, valid, &lists_.history[k0]);
+      if constexpr (std::is_same_v<R, double>) lists_.history[K[0]] = touch ? h : history_type{};
+      else if constexpr (Adjacent) contact::store_lanes<R>(h, touch, valid, &lists_.history[pos]);
+      else contact::store_lanes<R>(h, touch, valid, lists_.history.data.data(), K);
     }
     st.contacts += lanes::count(touch);
     const auto deeper = touch && g.overlap > st.max_overlap_ratio * rs;
@@ -1204,18 +1264,20 @@ class Solver {
   }
 
   /// Pass 2 for particle i: its own pairs in list order, then those it is the partner of (pass 1
-  /// ran W lanes wide).
-  template <std::size_t W>
+  /// ran W lanes wide; `Mapped`: compacted, the results where at_pair says).
+  template <std::size_t W, bool Mapped>
   BURDEN_INLINE void sum_pair_forces(std::size_t i) noexcept {
     const double* o = pair_out_.data.data();
+    const std::uint32_t* at = pair_out_.at_pair.data();
+    auto where = [at](std::uint32_t k) { return Mapped ? at[k] : k; };
     Vec3 f{}, t{};
     for (std::uint32_t k = lists_.offset[i]; k < lists_.offset[i + 1]; ++k) {
-      const double* q = o + PairOut::template at<W>(k, 0);
+      const double* q = o + PairOut::template at<W>(where(k), 0);
       f += Vec3{q[0], q[W], q[2 * W]};
       t += Vec3{q[3 * W], q[4 * W], q[5 * W]};
     }
     for (std::uint32_t r = lists_.rev_offset[i]; r < lists_.rev_offset[i + 1]; ++r) {
-      const double* q = o + PairOut::template at<W>(lists_.rev_pair[r], 0);
+      const double* q = o + PairOut::template at<W>(where(lists_.rev_pair[r]), 0);
       f -= Vec3{q[0], q[W], q[2 * W]};
       t += Vec3{q[6 * W], q[7 * W], q[8 * W]};
     }
@@ -1223,11 +1285,13 @@ class Solver {
     p_.torque[i] = t;
   }
   /// Both passes, interleaved in chunks so that pass 2 reads what pass 1 wrote while it is still in
-  /// the cache: a particle's forces are complete once its own pairs are done (its partners' pairs
+  /// the cache. `Compact`: pass 1a first, or the listed pairs in place, W adjacent ones a batch
+  /// (cheaper where most of them touch: no second distance test, no gathered histories). Either
+  /// gives the same forces to the bit: a particle's forces are complete once its own pairs are done (its partners' pairs
   /// come earlier in the list: the partner of a listed pair has the higher slot). Threads take
   /// contiguous ranges of batches; a particle with a pair in another thread's range is summed after
   /// they all finish. The sums' order is fixed either way.
-  template <class R>
+  template <class R, bool Compact>
   void force_passes(bool par) {
     constexpr std::size_t W = lanes::width<R>;
     constexpr std::size_t chunk = 2048 / W;  // batches: ~150 kB of pass-1 output
@@ -1254,16 +1318,26 @@ class Solver {
       };
       if (finish) {
         for (std::size_t j = j0; j < j1; ++j)
-          if (!local(j)) sum_pair_forces<W>(j);
+          if (!local(j)) sum_pair_forces<W, Compact>(j);
         return;
       }
       std::size_t j = j0;
+      std::uint32_t sel[Compact ? chunk * W : 1];
       for (std::size_t b = b0; b < b1 || j < j1;) {
         const std::size_t bend = std::min(b + chunk, b1);
-        for (; b < bend; ++b) pair_batch<R>(b * W, st);
+        if (b < bend) {
+          const std::size_t ka = std::min(b * W, np), kb = std::min(bend * W, np);
+          if constexpr (Compact) {
+            const std::size_t nsel = touching<R>(ka, kb, ka, sel);
+            for (std::size_t s = 0; s < nsel; s += W) pair_batch<R, false>(sel + s, std::min(W, nsel - s), ka + s, st);
+          } else {
+            for (std::size_t k = ka; k < kb; k += W) pair_batch<R, true>(nullptr, std::min(W, kb - k), k, st);
+          }
+          b = bend;
+        }
         const std::size_t done = std::min(b * W, np);
         for (; j < j1 && off[j + 1] <= done; ++j)
-          if (local(j)) sum_pair_forces<W>(j);
+          if (local(j)) sum_pair_forces<W, Compact>(j);
         if (b >= b1) break;
       }
     };
@@ -1357,14 +1431,19 @@ class Solver {
   }
 
   void compute_forces() {
+    const bool compact = static_cast<double>(stats_.contacts) < settings_.compact_below * static_cast<double>(lists_.pair_count());
     stats_ = {};
     pair_out_.resize(lists_.pair_count());
     const bool par = threaded();
+    auto passes = [&]<class R>() {
+      if (compact) force_passes<R, true>(par);
+      else force_passes<R, false>(par);
+    };
     if constexpr (lane_law) {
-      if (settings_.simd) force_passes<lanes::Lane>(par);
-      else force_passes<double>(par);
+      if (settings_.simd) passes.template operator()<lanes::Lane>();
+      else passes.template operator()<double>();
     } else {
-      force_passes<double>(par);
+      passes.template operator()<double>();
     }
     wall_forces(par);
   }

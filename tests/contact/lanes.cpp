@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -269,7 +270,7 @@ namespace {
 /// A dense, sheared, polydisperse cluster of 14^3 spheres in a periodic box (as the momentum
 /// test's), with `materials` materials assigned at random so that batches mix material pairs.
 template <class Law>
-Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials) {
+Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials, double compact_below = 0.6) {
   MaterialTable mt;
   for (int k = 0; k < materials; ++k) {
     Material mat = burden_test::material(1e7 * (1 + k), 2500, 0.5 + 0.1 * k, 0.5);
@@ -280,6 +281,7 @@ Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials)
   const double R0 = 0.01, spacing = 2 * R0 * 0.98;
   Settings s = burden_test::cluster_settings(n, threads);
   s.simd = simd;
+  s.compact_below = compact_below;
   Solver<burden_test::ModelOf<Law>> sol(mt, Walls{}, s);
   Random rng(11);
   for (int i = 0; i < n; ++i)
@@ -347,4 +349,57 @@ TEST_CASE("the forces do not depend on the thread count", "[contact][lanes][solv
              a.particles().torque[i] == b.particles().torque[i];
     CHECK(same);  // bit for bit
   }
+}
+
+namespace {
+
+/// Whether two solvers hold the same state to the bit: motion, forces and every pair's history.
+template <class S>
+bool same_state(const S& a, const S& b) {
+  const auto &pa = a.particles(), &pb = b.particles();
+  bool same = a.size() == b.size() && a.neighbors().pair_count() == b.neighbors().pair_count() &&
+              a.contact_stats().contacts == b.contact_stats().contacts;
+  for (std::size_t i = 0; same && i < a.size(); ++i)
+    same = pa.x[i] == pb.x[i] && pa.v[i] == pb.v[i] && pa.w[i] == pb.w[i] && pa.f[i] == pb.f[i] &&
+           pa.torque[i] == pb.torque[i];
+  if constexpr (S::law_type::has_history)
+    for (std::size_t k = 0; same && k < a.neighbors().pair_count(); ++k)
+      same = std::memcmp(&a.neighbors().history.data[k], &b.neighbors().history.data[k], sizeof(a.neighbors().history.data[k])) == 0;
+  return same;
+}
+
+template <class Law>
+void check_compaction(const char* law) {
+  for (const bool simd : {true, false})
+    for (const int materials : {1, 3})
+      for (const int threads : {1, 2}) {
+        auto in_place = cluster<Law>(threads, simd, materials, 0.0);  // never compacts
+        auto packed = cluster<Law>(threads, simd, materials, 2.0);    // always
+        std::size_t apart = 0, listed = 0;
+        bool same = true;
+        for (int step = 0; step < 150 && same; ++step) {
+          in_place.step();
+          packed.step();
+          same = same_state(in_place, packed);
+          listed += packed.neighbors().pair_count();
+          apart += packed.neighbors().pair_count() - packed.contact_stats().contacts;
+        }
+        INFO(law << ", " << (simd ? "lanes" : "one pair at a time") << ", " << materials << " materials, "
+                 << in_place.threads() << " threads: " << apart << " of " << listed << " listed pairs apart");
+        CHECK(same);
+        CHECK(apart > listed / 20);  // half the in-place batches hold a pair that is apart
+      }
+}
+
+}  // namespace
+
+TEST_CASE("the compacted force pass gives the in-place forces and histories to the bit",
+          "[contact][lanes][solver][openmp]") {
+  // sticking, sliding, contacts opening in a batch; rolling springs at their cap and cohesion
+  // (JKR), and the constant rolling torque; mixed material pairs in one batch
+  check_compaction<contact::Law<contact::HertzDamped, contact::ThesisTangential, contact::EpsdRolling,
+                                contact::SimplifiedJKR>>("thesis tangential, EPSD rolling, JKR");
+  check_compaction<contact::Law<contact::HertzDamped, contact::MindlinTangential, contact::ConstantRolling>>(
+      "Hertz, Mindlin, constant rolling");
+  check_compaction<contact::Law<contact::HertzDamped>>("Hertz alone, no history");
 }

@@ -4,6 +4,7 @@
 // vector pass and for tests that check it. No physics here; units are the histories' own (SI).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <type_traits>
 
@@ -57,6 +58,40 @@ BURDEN_INLINE void store_lanes(const HR& in, const M& keep, std::size_t valid, H
     }
     if (valid == W) std::memcpy(static_cast<void*>(h), buf, W * sizeof(H1));
     else std::memcpy(static_cast<void*>(h), buf, valid * sizeof(H1));
+  }
+}
+
+/// Histories h[idx[0]] .. h[idx[valid - 1]] into the lanes of out: the gather form of
+/// load_lanes, for a batch of listed pairs that are not adjacent (lanes past `valid` get zero
+/// histories).
+template <class R, class H1, class HR>
+BURDEN_INLINE void load_lanes(const H1* h, const std::uint32_t* idx, std::size_t valid, HR& out) noexcept {
+  constexpr std::size_t n = history_doubles<R, H1, HR>(), W = lanes::width<R>;
+  if constexpr (n > 0) {
+    double buf[W * n];
+    for (std::size_t l = 0; l < valid; ++l) std::memcpy(buf + l * n, &h[idx[l]], sizeof(H1));
+    for (std::size_t q = valid * n; q < W * n; ++q) buf[q] = 0.0;
+    R comp[n];
+    for (std::size_t c = 0; c < n; ++c) comp[c] = lanes::generate<R>([&](std::size_t l) { return buf[l * n + c]; });
+    std::memcpy(static_cast<void*>(&out), comp, sizeof(HR));
+  }
+}
+
+/// The lanes of in back to h[idx[0]] .. h[idx[valid - 1]] (the scatter form of store_lanes):
+/// where `keep`, the lane's history; elsewhere a zero one.
+template <class R, class H1, class HR, class M>
+BURDEN_INLINE void store_lanes(const HR& in, const M& keep, std::size_t valid, H1* h, const std::uint32_t* idx) noexcept {
+  constexpr std::size_t n = history_doubles<R, H1, HR>(), W = lanes::width<R>;
+  if constexpr (n > 0) {
+    R comp[n];
+    std::memcpy(comp, static_cast<const void*>(&in), sizeof(HR));
+    alignas(64) double col[W];
+    double buf[W * n];
+    for (std::size_t c = 0; c < n; ++c) {
+      lanes::store(lanes::select(keep, comp[c], 0.0), col);
+      for (std::size_t l = 0; l < W; ++l) buf[l * n + c] = col[l];
+    }
+    for (std::size_t l = 0; l < valid; ++l) std::memcpy(static_cast<void*>(&h[idx[l]]), buf + l * n, sizeof(H1));
   }
 }
 

@@ -74,6 +74,8 @@ BURDEN_INLINE bool all(bool m) noexcept { return m; }
 BURDEN_INLINE std::size_t count(bool m) noexcept { return m ? 1 : 0; }
 BURDEN_INLINE double hmax(double a) noexcept { return a; }
 BURDEN_INLINE double lane(double a, std::size_t) noexcept { return a; }
+/// The mask as bits, lane l at bit l.
+BURDEN_INLINE unsigned bits(bool m) noexcept { return m ? 1u : 0u; }
 
 #if BURDEN_SIMD
 // ---- SIMD: the same names; the scalar arguments of select/max/min are broadcast ----
@@ -109,6 +111,13 @@ template <class T, class A>
 BURDEN_INLINE T hmax(const simd_<T, A>& a) noexcept { return stdx::hmax(a); }
 template <class T, class A>
 BURDEN_INLINE T lane(const simd_<T, A>& a, std::size_t l) noexcept { return a[l]; }
+template <class T, class A>
+BURDEN_INLINE unsigned bits(const stdx::simd_mask<T, A>& m) noexcept {
+  static_assert(simd_<T, A>::size() <= 32, "a mask of at most 32 lanes");
+  unsigned b = 0;
+  for (std::size_t l = 0; l < simd_<T, A>::size(); ++l) b |= static_cast<unsigned>(static_cast<bool>(m[l])) << l;
+  return b;
+}
 #endif
 
 /// Componentwise select of two vectors: a where m, else b.
