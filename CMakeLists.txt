@@ -61,6 +61,23 @@ if(BURDEN_MPI)
   endif()
 endif()
 
+# Reporting, apart from the simulator: the PNG encoder, drawing, plots, field maps and particle
+# snapshots, and the accuracy study's generated table with the error estimates and the settings
+# budget read from it (include/burden/report/). burden::burden needs none of it and installs none
+# of it; the examples, the benchmarks and the tests link this. zlib, where found, makes the PNGs
+# several times smaller (without it they are stored uncompressed).
+add_library(burden_report INTERFACE)
+add_library(burden::report ALIAS burden_report)
+set_target_properties(burden_report PROPERTIES EXPORT_NAME report)
+target_link_libraries(burden_report INTERFACE burden)
+find_package(ZLIB QUIET)
+set(BURDEN_REPORT_ZLIB OFF)
+if(ZLIB_FOUND)
+  set(BURDEN_REPORT_ZLIB ON)
+  target_link_libraries(burden_report INTERFACE ZLIB::ZLIB)
+  target_compile_definitions(burden_report INTERFACE BURDEN_WITH_ZLIB=1)
+endif()
+
 # Warnings and tuning for our own targets only (never pushed onto consumers). burden never reads
 # errno after a math function; -fno-math-errno lets the compiler drop the check around every sqrt
 # of the contact kernels (7 % fewer instructions per step). Consumers may add it too.
@@ -81,7 +98,11 @@ endif()
 
 # ---- install / package config ----
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/burden DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Two components: core (the simulator: burden::burden, ::openmp, ::mpi) and report
+# (burden::report); `cmake --install <build> --component core` installs no plotting.
+install(DIRECTORY include/burden DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT core
+        PATTERN report EXCLUDE)
+install(DIRECTORY include/burden/report DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/burden COMPONENT report)
 set(_burden_targets burden)
 if(TARGET burden_openmp)
   list(APPEND _burden_targets burden_openmp)
@@ -89,8 +110,11 @@ endif()
 if(TARGET burden_mpi)
   list(APPEND _burden_targets burden_mpi)
 endif()
-install(TARGETS ${_burden_targets} EXPORT burdenTargets)
-install(EXPORT burdenTargets NAMESPACE burden:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)
+install(TARGETS ${_burden_targets} EXPORT burdenTargets COMPONENT core)
+install(EXPORT burdenTargets NAMESPACE burden:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden COMPONENT core)
+install(TARGETS burden_report EXPORT burdenReportTargets COMPONENT report)
+install(EXPORT burdenReportTargets NAMESPACE burden:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden
+        COMPONENT report)
 configure_package_config_file(cmake/burdenConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/burdenConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)
@@ -98,4 +122,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/burdenConfigVersion
   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/burdenConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/burdenConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/burden COMPONENT core)

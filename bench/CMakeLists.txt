@@ -23,9 +23,9 @@ burden_bench(bench_checkpoint checkpoint.cpp)
 
 # Error against run time (issue 6): a plain main, no Google Benchmark. --quick is the CI cut
 # (labels "bench;slow": the release test preset runs it, asan skips it); the full mode is run by
-# hand and its outputs committed (docs/accuracy.md, include/burden/analysis/accuracy_table.hpp).
+# hand and its outputs committed (docs/accuracy.md, include/burden/report/accuracy_table.hpp).
 add_executable(bench_accuracy accuracy.cpp)
-target_link_libraries(bench_accuracy PRIVATE burden::burden burden_project_options)
+target_link_libraries(bench_accuracy PRIVATE burden::burden burden::report burden_project_options)
 find_package(CLI11 CONFIG QUIET)
 if(TARGET CLI11::CLI11)  # the slot_thesis case builds rs_slot's scene from examples/rs_slot_setup.hpp
   target_link_libraries(bench_accuracy PRIVATE CLI11::CLI11)
@@ -35,9 +35,4 @@ if(BURDEN_BUILD_TESTS)
   add_test(NAME "bench: accuracy quick"
            COMMAND bench_accuracy --quick --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_quick)
   set_tests_properties("bench: accuracy quick" PROPERTIES LABELS "bench;slow" TIMEOUT 180)
-endif()
-find_package(ZLIB QUIET)
-if(ZLIB_FOUND)  # compressed PNGs (io/png.hpp stores them uncompressed otherwise)
-  target_link_libraries(bench_accuracy PRIVATE ZLIB::ZLIB)
-  target_compile_definitions(bench_accuracy PRIVATE BURDEN_WITH_ZLIB=1)
 endif()

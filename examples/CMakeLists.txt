@@ -1,20 +1,15 @@
 # SPDX-License-Identifier: MIT
 # Example drivers: small mains with a command-line interface (CLI11), writing VTK, CSV and PNG.
 find_package(CLI11 CONFIG QUIET)
-find_package(ZLIB QUIET)
 
 function(burden_example name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:burden_build_id>)
-  target_link_libraries(${name} PRIVATE burden::burden burden_project_options)
+  target_link_libraries(${name} PRIVATE burden::burden burden::report burden_project_options)
   if(TARGET burden::openmp)
     target_link_libraries(${name} PRIVATE burden::openmp)
   endif()
   if(TARGET CLI11::CLI11)
     target_link_libraries(${name} PRIVATE CLI11::CLI11)
-  endif()
-  if(ZLIB_FOUND)
-    target_link_libraries(${name} PRIVATE ZLIB::ZLIB)
-    target_compile_definitions(${name} PRIVATE BURDEN_WITH_ZLIB=1)
   endif()
 endfunction()
 
@@ -53,11 +48,11 @@ endif()
 if(BURDEN_BUILD_TESTS)
   # the drivers' checkpoints of every earlier layout, migrated (tests/io/checkpoints/)
   find_package(Catch2 2 REQUIRED)  # its target is tests/'s, folder-scoped
-  burden_test(test_slot_checkpoints SOURCES test_slot_checkpoints.cpp)
+  burden_test(test_slot_checkpoints SOURCES test_slot_checkpoints.cpp REPORT)
   target_link_libraries(test_slot_checkpoints PRIVATE CLI11::CLI11)
   target_compile_definitions(test_slot_checkpoints PRIVATE
     BURDEN_CHECKPOINT_FIXTURES="${PROJECT_SOURCE_DIR}/tests/io/checkpoints")
-  burden_test(test_heat_checkpoints SOURCES test_heat_checkpoints.cpp)
+  burden_test(test_heat_checkpoints SOURCES test_heat_checkpoints.cpp REPORT)
   target_link_libraries(test_heat_checkpoints PRIVATE CLI11::CLI11)
   target_compile_definitions(test_heat_checkpoints PRIVATE
     BURDEN_CHECKPOINT_FIXTURES="${PROJECT_SOURCE_DIR}/tests/io/checkpoints")

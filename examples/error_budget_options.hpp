@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // --error-target, shared by the examples: the run's time step, coupling interval and thermal
-// interval chosen by an error budget (analysis/error_budget.hpp) over the answers the example
+// interval chosen by an error budget (report/error_budget.hpp) over the answers the example
 // names, unless given by hand (--dt, --coupling-interval, --heat-interval win and their estimate
 // is printed). 0 turns the budget off: the thesis's own settings. SI units.
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/analysis/error_budget.hpp>
+#include <burden/report/error_budget.hpp>
 #include <burden/io/checkpoint.hpp>
 
 #include "checkpoint_options.hpp"

@@ -10,7 +10,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/analysis/accuracy.hpp>
+#include <burden/report/accuracy.hpp>
 #include <burden/analysis/approach.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/sticking.hpp>
@@ -19,10 +19,10 @@
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/io/field_map.hpp>
-#include <burden/io/plot.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/plot.hpp>
 #include <burden/io/progress.hpp>
-#include <burden/io/snapshot.hpp>
+#include <burden/report/snapshot.hpp>
 #include <burden/io/vtk.hpp>
 #include <burden/io/vtk_gas.hpp>
 #include <burden/scenes/presets.hpp>
@@ -1733,7 +1733,7 @@ void write_burden_snapshot(const std::string& path, const S& solver, const scene
 }
 
 /// The summary's accuracy block: the error budget's choice (when on), the settings, the run time,
-/// and the error the accuracy study (analysis/accuracy.hpp, docs/accuracy.md) gives these settings
+/// and the error the accuracy study (report/accuracy.hpp, docs/accuracy.md) gives these settings
 /// for the slot scene's mean bed temperature, solid velocity field and discharged mass.
 template <class S>
 std::string accuracy_block(const S& solver, const Options& o, double wall_s) {

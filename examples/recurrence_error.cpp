@@ -18,7 +18,7 @@
 
 #include <burden/analysis/approach.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/io/plot.hpp>
+#include <burden/report/plot.hpp>
 
 #include <algorithm>
 #include <cmath>

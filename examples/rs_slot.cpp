@@ -9,18 +9,18 @@
 // or from one of rs_slot_ranks (a run moved off a cluster: rs_slot_setup.hpp's SlotRun).
 #include <CLI/CLI.hpp>
 
-#include <burden/analysis/accuracy.hpp>
+#include <burden/report/accuracy.hpp>
 #include <burden/analysis/bed.hpp>
-#include <burden/analysis/field_output.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
-#include <burden/io/field_map.hpp>
+#include <burden/report/field_map.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/progress.hpp>
-#include <burden/io/snapshot.hpp>
+#include <burden/report/snapshot.hpp>
 #include <burden/io/vtk.hpp>
 #include <burden/io/vtk_gas.hpp>
 #include <burden/scenes/presets.hpp>
@@ -423,7 +423,7 @@ int run(const Options& o) {
                "residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, summary.csv; "
                "*_at_<T>s.* at the --snapshot-times)\n";
   // the error budget's choice and the accuracy study's estimate for these settings
-  // (analysis/error_budget.hpp, analysis/accuracy.hpp, docs/accuracy.md)
+  // (report/error_budget.hpp, report/accuracy.hpp, docs/accuracy.md)
   if (o.budget.choice) std::cout << o.budget.choice->str();
   std::cout << analysis::accuracy_summary("slot_thesis", {"descent_profile", "pressure_drop", "velocity_field"}, o.dt,
                                           solver.time_step_report().rayleigh_time, gas_on ? o.coupling_interval : 0, 0,

@@ -15,13 +15,13 @@
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/bed.hpp>
-#include <burden/analysis/field_output.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/io/field_map.hpp>
+#include <burden/report/field_map.hpp>
 #include <burden/io/progress.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 #include <burden/parallel/output.hpp>

@@ -5,16 +5,16 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/analysis/field_output.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/residence.hpp>
 #include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/io/draw.hpp>
-#include <burden/io/field_map.hpp>
-#include <burden/io/plot.hpp>
+#include <burden/report/draw.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/plot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 

@@ -31,12 +31,12 @@
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/approach.hpp>
-#include <burden/analysis/field_output.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/io/field_map.hpp>
-#include <burden/io/plot.hpp>
-#include <burden/io/png.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/plot.hpp>
+#include <burden/report/png.hpp>
 #include <burden/io/vtk_grid.hpp>
 
 #include "option_checks.hpp"

@@ -21,3 +21,16 @@ add_test(NAME package.add_subdirectory_consumer
           --build-options -DCMAKE_BUILD_TYPE=Release -DBURDEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
           --test-command burden_consumer)
 set_tests_properties(package.add_subdirectory_consumer PROPERTIES LABELS "unit;package")
+# The simulator's component alone installs no reporting (plots, PNGs, the accuracy table), and a
+# consumer of burden::burden builds and runs against it.
+set(_core_prefix ${CMAKE_CURRENT_BINARY_DIR}/install-core)
+add_test(NAME package.install_core_only
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${_core_prefix}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_core_only.cmake)
+set_tests_properties(package.install_core_only PROPERTIES LABELS "unit;package" FIXTURES_SETUP burden_core_installed)
+add_test(NAME package.core_only_consumer
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer-core --build-generator ${_gen}
+          --build-options -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${_core_prefix} -DBURDEN_CONSUMER_CORE_ONLY=ON
+          --test-command burden_consumer)
+set_tests_properties(package.core_only_consumer PROPERTIES LABELS "unit;package" FIXTURES_REQUIRED burden_core_installed)

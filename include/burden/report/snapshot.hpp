@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::io: a picture of the particles seen along z (x right, y up), with walls, a title and a
 // colour bar, as an Image or a PNG. Positions and the view are in metres (SI); pixels only inside.
 #pragma once

@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: MIT
-// burden: figures and ParaView files of a SlabField and its FlowZones: velocity (speed colour and
-// arrows), solid fraction and temperature maps, the zone map with its legend (PNG, io/field_map.hpp),
-// and all fields as one ImageData file (.vti, io/vtk_grid.hpp). SI units (m, m/s, K).
+// In the burden::report component (link burden::report): reporting, not the simulator.
+// burden::analysis: figures and ParaView files of a SlabField and its FlowZones: velocity (speed
+// colour and arrows), solid fraction and temperature maps, the zone map with its legend (PNG,
+// report/field_map.hpp), and all fields as one ImageData file (.vti, io/vtk_grid.hpp). SI units
+// (m, m/s, K).
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "../io/field_map.hpp"
+#include "field_map.hpp"
 #include "../io/vtk_grid.hpp"
-#include "fields.hpp"
-#include "zones.hpp"
+#include "../analysis/fields.hpp"
+#include "../analysis/zones.hpp"
 
 namespace burden::analysis {
 

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::analysis: settings chosen by an error budget. Given the answers a run must get right (a
 // scene and quantities of the accuracy study, docs/accuracy.md), an error target and the
 // particles' Rayleigh time, choose_settings() picks the DEM time step, coupling interval and

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::io: maps of 2-D cell fields as PNG: a scalar through a colour map (with a colour bar
 // and ticked axes in metres), the same with velocity arrows over it (quiver), and a categorical map
 // (e.g. flow zones) with a legend. The grid is nx x ny cells over [x_min, x_max] x [y_min, y_max]

@@ -2,14 +2,14 @@
 // Line plots: tick choice, axis widening, and that the series ink lands in the plot.
 #include <catch2/catch.hpp>
 
-#include <burden/io/plot.hpp>
+#include <burden/report/plot.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "io_test_util.hpp"
+#include "../io/io_test_util.hpp"
 
 using namespace burden::io;
 

@@ -6,7 +6,7 @@
 // only ever lowers what is counted, and bad budgets throw naming the parameter.
 #include <catch2/catch.hpp>
 
-#include <burden/analysis/error_budget.hpp>
+#include <burden/report/error_budget.hpp>
 
 #include <cmath>
 #include <string>

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::io: an RGB8 image and a self-contained PNG encoder (pixels; no physical units here).
 // The encoder writes deflate *stored* blocks, so it needs nothing but the standard library; define
 // BURDEN_WITH_ZLIB (and link zlib) to have zlib's compress2 make the files several times smaller.

@@ -4,7 +4,7 @@
 // outside the sweeps are flagged, the knobs' shares add, and bad input throws.
 #include <catch2/catch.hpp>
 
-#include <burden/analysis/accuracy.hpp>
+#include <burden/report/accuracy.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::io: a small line plot to PNG (named series, linear or log axes, nice ticks, legend) for
 // work-precision and curve figures. Data are whatever SI quantities the caller plots.
 #pragma once

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::io: raster drawing on an Image: anti-aliased discs and lines, rectangles, a 5x7 bitmap
 // font, colormaps and a colour bar. Coordinates are pixels (x right, y down, pixel (i, j) covers
 // [i, i+1) x [j, j+1)); physical units only enter through the labels the caller writes.

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// In the burden::report component (link burden::report): reporting, not the simulator.
 // burden::analysis: the error a choice of time step, coupling interval and thermal interval
 // carries, from the measured accuracy study (bench/accuracy.cpp, docs/accuracy.md). The study
 // swept one setting at a time around the thesis's defaults and measured, per scene and quantity,

@@ -3,14 +3,14 @@
 // block inflater; zlib's uncompress when available) and compared pixel by pixel.
 #include <catch2/catch.hpp>
 
-#include <burden/io/png.hpp>
+#include <burden/report/png.hpp>
 
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "io_test_util.hpp"
+#include "../io/io_test_util.hpp"
 
 #ifdef BURDEN_WITH_ZLIB
 #include <zlib.h>

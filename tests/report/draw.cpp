@@ -3,8 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <burden/core/particles.hpp>
-#include <burden/io/draw.hpp>
-#include <burden/io/snapshot.hpp>
+#include <burden/report/draw.hpp>
+#include <burden/report/snapshot.hpp>
 
 #include <cmath>
 #include <cstdlib>
