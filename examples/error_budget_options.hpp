@@ -6,8 +6,8 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/report/error_budget.hpp>
 #include <burden/io/checkpoint.hpp>
+#include <burden/report/error_budget.hpp>
 
 #include "checkpoint_options.hpp"
 

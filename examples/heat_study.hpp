@@ -10,7 +10,6 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/report/accuracy.hpp>
 #include <burden/analysis/approach.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/sticking.hpp>
@@ -19,12 +18,13 @@
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/report/field_map.hpp>
-#include <burden/report/plot.hpp>
 #include <burden/io/progress.hpp>
-#include <burden/report/snapshot.hpp>
 #include <burden/io/vtk.hpp>
 #include <burden/io/vtk_gas.hpp>
+#include <burden/report/accuracy.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/plot.hpp>
+#include <burden/report/snapshot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 

@@ -9,20 +9,20 @@
 // or from one of rs_slot_ranks (a run moved off a cluster: rs_slot_setup.hpp's SlotRun).
 #include <CLI/CLI.hpp>
 
-#include <burden/report/accuracy.hpp>
 #include <burden/analysis/bed.hpp>
-#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
-#include <burden/report/field_map.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/checkpoint.hpp>
 #include <burden/io/csv.hpp>
 #include <burden/io/progress.hpp>
-#include <burden/report/snapshot.hpp>
 #include <burden/io/vtk.hpp>
 #include <burden/io/vtk_gas.hpp>
+#include <burden/report/accuracy.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/field_output.hpp>
+#include <burden/report/snapshot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>
 
@@ -418,10 +418,45 @@ int run(const Options& o) {
               << c.last_report().gas.iterations << " iterations, mass residual " << c.last_report().gas.mass_residual
               << "\n";
   }
+  if constexpr (gas_on) {
+    // Sec. 4.3 says the gas-solid forces are small next to gravity; measured at the run's end: the
+    // gas's upward force on the bed over its weight, the largest sphere's, and the pressure drop
+    // from the inlets' height to the top against Ergun's for the settled porosity and the
+    // superficial velocity of the whole inflow over the slot's section (a 1-D estimate: the gas
+    // enters through side inlets and spreads over the bed's lower part)
+    const auto& pp = solver.particles();
+    const auto& ff = pp.template get<field::FluidForce>();
+    const Vec3 gv = solver.settings().gravity;
+    const double gn = norm(gv);
+    const Vec3 up = gn > 0 ? (-1.0 / gn) * gv : Vec3{0, 1, 0};
+    double lift = 0, weight = 0, worst = 0;
+    for (std::size_t i = 0; i < pp.size(); ++i) {
+      lift += dot(ff[i], up);
+      weight += pp.mass[i] * gn;
+      if (pp.mass[i] > 0 && gn > 0) worst = std::max(worst, norm(ff[i]) / (pp.mass[i] * gn));
+    }
+    const auto& gs = solver.gas();
+    const auto& mg = gs.grid();
+    const auto mid = mg.cell_of({0.5 * g.width, 0.5 * (o.inlet_height + top), 0});
+    const double rho = gs.density()[mg.index(mid[0], mid[1])], mu = gs.settings().gas.viscosity;
+    double inflow, dp;
+    int it;
+    gas_numbers(inflow, dp, it);
+    const double U = inflow / (rho * g.width * g.depth), bed = std::max(top - o.inlet_height, 0.0);
+    const double dp_ergun = drag::ergun_pressure_gradient(o.diameter, 1 - phi, U, rho, mu) * bed;
+    io::CsvWriter forces(out + "gas_solid_forces.csv",
+                         {"time_s", "gas_lift_over_weight", "max_sphere_gas_force_over_weight", "superficial_velocity_m_s",
+                          "bed_porosity", "bed_above_inlets_m", "pressure_drop_Pa", "ergun_pressure_drop_Pa"});
+    forces.row(solver.time(), weight > 0 ? lift / weight : 0.0, worst, U, 1 - phi, bed, dp, dp_ergun);
+    std::cout << "  gas-solid forces at the end (Sec. 4.3): the gas carries " << 100 * (weight > 0 ? lift / weight : 0.0)
+              << " % of the bed's weight (the most on one sphere: " << 100 * worst << " % of its own); pressure drop "
+              << dp << " Pa from the inlets' height to the top against Ergun's " << dp_ergun << " Pa (porosity "
+              << 1 - phi << ", superficial " << U << " m/s over " << bed << " m)\n";
+  }
   std::cout << "  output: " << o.out
             << "/ (particles.pvd, gas.pvd, walls.vtp, particles_*.png, history.csv, fields.csv, residence.csv, "
-               "residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, summary.csv; "
-               "*_at_<T>s.* at the --snapshot-times)\n";
+               "residence_times.png, tracers.csv, tracer_map.csv, tracers_*.png, summary.csv"
+            << (gas_on ? ", gas_solid_forces.csv" : "") << "; *_at_<T>s.* at the --snapshot-times)\n";
   // the error budget's choice and the accuracy study's estimate for these settings
   // (report/error_budget.hpp, report/accuracy.hpp, docs/accuracy.md)
   if (o.budget.choice) std::cout << o.budget.choice->str();

@@ -15,16 +15,16 @@
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/bed.hpp>
-#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/tracers.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/burden.hpp>
 #include <burden/io/csv.hpp>
-#include <burden/report/field_map.hpp>
 #include <burden/io/progress.hpp>
 #include <burden/parallel/mpi_comm.hpp>
 #include <burden/parallel/output.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/scenes/slot_study_ranks.hpp>
 
 #include "checkpoint_options.hpp"

@@ -5,7 +5,6 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/residence.hpp>
 #include <burden/analysis/tracers.hpp>
@@ -14,6 +13,7 @@
 #include <burden/io/csv.hpp>
 #include <burden/report/draw.hpp>
 #include <burden/report/field_map.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/report/plot.hpp>
 #include <burden/scenes/presets.hpp>
 #include <burden/scenes/slot_study.hpp>

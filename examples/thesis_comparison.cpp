@@ -31,13 +31,13 @@
 #include <CLI/CLI.hpp>
 
 #include <burden/analysis/approach.hpp>
-#include <burden/report/field_output.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/io/csv.hpp>
+#include <burden/io/vtk_grid.hpp>
 #include <burden/report/field_map.hpp>
+#include <burden/report/field_output.hpp>
 #include <burden/report/plot.hpp>
 #include <burden/report/png.hpp>
-#include <burden/io/vtk_grid.hpp>
 
 #include "option_checks.hpp"
 

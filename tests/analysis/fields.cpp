@@ -4,15 +4,15 @@
 // discharge events, mean_temperature / temperature_map, and the PNG and .vti writers read back.
 #include <catch2/catch.hpp>
 
-#include <burden/report/field_output.hpp>
 #include <burden/analysis/fields.hpp>
 #include <burden/analysis/residence.hpp>
 #include <burden/analysis/zones.hpp>
 #include <burden/core/particles.hpp>
 #include <burden/io/checkpoint.hpp>
-#include <burden/report/field_map.hpp>
-#include <burden/report/png.hpp>
 #include <burden/io/vtk_grid.hpp>
+#include <burden/report/field_map.hpp>
+#include <burden/report/field_output.hpp>
+#include <burden/report/png.hpp>
 
 #include <cmath>
 #include <cstdint>
