@@ -14,19 +14,23 @@
 
 namespace burden {
 
+// Null policies are named No<what they leave out>, in the slot's namespace, as the contact
+// slots' are (contact::NoTangential, NoRolling, NoCohesion).
 namespace heat {
 /// No heat transfer: no temperature field, no thermal loop.
-struct None {};
+struct NoHeat {};
+using None [[deprecated("heat::None is heat::NoHeat")]] = NoHeat;
 }  // namespace heat
 namespace drag {
 /// No gas-particle drag: no fluid force field, no coupling loop.
-struct None {};
+struct NoDrag {};
+using None [[deprecated("drag::None is drag::NoDrag")]] = NoDrag;
 }  // namespace drag
 
 namespace detail {
-template <class M> struct heat_of { using type = heat::None; };
+template <class M> struct heat_of { using type = heat::NoHeat; };
 template <class M> requires requires { typename M::heat; } struct heat_of<M> { using type = typename M::heat; };
-template <class M> struct drag_of { using type = drag::None; };
+template <class M> struct drag_of { using type = drag::NoDrag; };
 template <class M> requires requires { typename M::drag; } struct drag_of<M> { using type = typename M::drag; };
 template <class M> struct grid_of { using type = void; };
 template <class M> requires requires { typename M::grid; } struct grid_of<M> { using type = typename M::grid; };
@@ -46,7 +50,7 @@ struct ModelTraits {
                 "Model::contact must be a contact law, e.g. contact::Law<contact::HertzDamped>");
   using heat = typename detail::heat_of<M>::type;
   using drag = typename detail::drag_of<M>::type;
-  static constexpr bool has_gas = !std::is_same_v<drag, ::burden::drag::None>;
+  static constexpr bool has_gas = !std::is_same_v<drag, ::burden::drag::NoDrag>;
   /// The gas mesh and the porosity map: only a scene with gas names them.
   using grid = typename detail::grid_of<M>::type;
   using porosity = typename detail::porosity_of<M>::type;
@@ -61,7 +65,7 @@ struct ModelTraits {
   using fields = join_t<fields_of_t<contact>, fields_of_t<heat>, fields_of_t<drag>, gas_fields,
                         typename detail::extra_of<M>::type>;
   using particles = Particles<fields>;
-  static constexpr bool has_heat = !std::is_same_v<heat, ::burden::heat::None>;
+  static constexpr bool has_heat = !std::is_same_v<heat, ::burden::heat::NoHeat>;
 };
 
 }  // namespace burden

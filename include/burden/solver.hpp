@@ -127,9 +127,9 @@ struct ContactStats {
 
 namespace detail {
 /// A DEM-only solver holds no coupling, no mesh, no gas fields.
-struct NoCoupling {};
+struct NoGasCoupling {};
 template <class T, bool = T::has_gas>
-struct coupling_of { using type = NoCoupling; };
+struct coupling_of { using type = NoGasCoupling; };
 template <class T>
 struct coupling_of<T, true> {
   using porosity = std::conditional_t<std::is_void_v<typename T::porosity>, fluid::DividedVolume, typename T::porosity>;
@@ -152,9 +152,9 @@ template <class... Ms> struct heat_names<heat::Transfer<Ms...>> {
   }
 };
 /// A cold solver holds no thermal engine.
-struct NoHeat {};
+struct NoThermalEngine {};
 template <class T, bool = T::has_heat>
-struct thermal_of { using type = NoHeat; };
+struct thermal_of { using type = NoThermalEngine; };
 template <class T>
 struct thermal_of<T, true> { using type = heat::Engine<typename T::heat>; };
 /// A contact's thermal history as it migrates between ranks (none without heat).
@@ -1504,8 +1504,8 @@ class Solver {
   std::function<void()> settle_;        ///< parallel/ only: the ranks agree on failures
   std::function<void(bool)> driver_state_;  ///< parallel/ only: the driver's state kept / restored
   std::optional<Failure> pending_;      ///< parallel/ only: a failure not yet agreed
-  [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoCoupling> ranks_;  ///< parallel/ only
-  [[no_unique_address]] std::conditional_t<has_heat, std::optional<heat::Halo>, detail::NoCoupling>
+  [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoGasCoupling> ranks_;  ///< parallel/ only
+  [[no_unique_address]] std::conditional_t<has_heat, std::optional<heat::Halo>, detail::NoGasCoupling>
       heat_halo_;  ///< parallel/ only, with heat
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;

@@ -3,7 +3,7 @@
 // ParameterError naming the parameter. The kernels themselves are noexcept and check nothing.
 #include <catch2/catch.hpp>
 
-#include <burden/model.hpp>  // heat::None beside the kernels: one namespace, no clash
+#include <burden/model.hpp>  // heat::NoHeat beside the kernels: one namespace, no clash
 
 #include <limits>
 #include <string>
@@ -82,5 +82,5 @@ TEST_CASE("the convection input's validate names the bad parameter", "[heat][bad
     INFO(c.name);
     CHECK(parameter_of([&] { validate(c.in); }) == c.name);
   }
-  static_assert(!std::is_same_v<burden::heat::None, Gunn>);
+  static_assert(!std::is_same_v<burden::heat::NoHeat, Gunn>);
 }

@@ -106,7 +106,7 @@ TEST_CASE("list build: 2 threads list what 1 does; histories carried by id throu
     std::vector<std::size_t> order(c.x.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     Random rng(3);
-    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[static_cast<std::size_t>(rng.uniform() * k) % k]);
+    for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(k)) % k]);
     for (std::size_t s : order) {
       if (c.id[s] % 7 == 3) continue;
       d.x.push_back(c.x[s] + Vec3{rng.uniform(-5e-4, 5e-4), rng.uniform(-5e-4, 5e-4), rng.uniform(-5e-4, 5e-4)});

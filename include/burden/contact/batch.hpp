@@ -24,6 +24,28 @@ constexpr std::size_t history_doubles() {
   return n;
 }
 
+namespace detail {
+/// W rows of n doubles (row l: lane l's history) into the lane form, member c from column c.
+template <class R, std::size_t n, class HR>
+BURDEN_INLINE void rows_to_lanes(const double* buf, HR& out) noexcept {
+  R comp[n];
+  for (std::size_t c = 0; c < n; ++c) comp[c] = lanes::generate<R>([&](std::size_t l) { return buf[l * n + c]; });
+  std::memcpy(static_cast<void*>(&out), comp, sizeof(HR));
+}
+/// The lane form back to W rows of n doubles, zero where not `keep`.
+template <class R, std::size_t n, class HR, class M>
+BURDEN_INLINE void lanes_to_rows(const HR& in, const M& keep, double* buf) noexcept {
+  constexpr std::size_t W = lanes::width<R>;
+  R comp[n];
+  std::memcpy(comp, static_cast<const void*>(&in), sizeof(HR));
+  alignas(64) double col[W];
+  for (std::size_t c = 0; c < n; ++c) {
+    lanes::store(lanes::select(keep, comp[c], 0.0), col);
+    for (std::size_t l = 0; l < W; ++l) buf[l * n + c] = col[l];
+  }
+}
+}  // namespace detail
+
 /// Histories h[0 .. valid) into the lanes of out (lanes past `valid` get zero histories).
 template <class R, class H1, class HR>
 BURDEN_INLINE void load_lanes(const H1* h, std::size_t valid, HR& out) noexcept {
@@ -36,9 +58,7 @@ BURDEN_INLINE void load_lanes(const H1* h, std::size_t valid, HR& out) noexcept 
       std::memcpy(buf, h, valid * sizeof(H1));
       for (std::size_t q = valid * n; q < W * n; ++q) buf[q] = 0.0;
     }
-    R comp[n];
-    for (std::size_t c = 0; c < n; ++c) comp[c] = lanes::generate<R>([&](std::size_t l) { return buf[l * n + c]; });
-    std::memcpy(static_cast<void*>(&out), comp, sizeof(HR));
+    detail::rows_to_lanes<R, n>(buf, out);
   }
 }
 
@@ -48,14 +68,8 @@ template <class R, class H1, class HR, class M>
 BURDEN_INLINE void store_lanes(const HR& in, const M& keep, std::size_t valid, H1* h) noexcept {
   constexpr std::size_t n = history_doubles<R, H1, HR>(), W = lanes::width<R>;
   if constexpr (n > 0) {
-    R comp[n];
-    std::memcpy(comp, static_cast<const void*>(&in), sizeof(HR));
-    alignas(64) double col[W];
     double buf[W * n];
-    for (std::size_t c = 0; c < n; ++c) {
-      lanes::store(lanes::select(keep, comp[c], 0.0), col);
-      for (std::size_t l = 0; l < W; ++l) buf[l * n + c] = col[l];
-    }
+    detail::lanes_to_rows<R, n>(in, keep, buf);
     if (valid == W) std::memcpy(static_cast<void*>(h), buf, W * sizeof(H1));
     else std::memcpy(static_cast<void*>(h), buf, valid * sizeof(H1));
   }
@@ -71,9 +85,7 @@ BURDEN_INLINE void load_lanes(const H1* h, const std::uint32_t* idx, std::size_t
     double buf[W * n];
     for (std::size_t l = 0; l < valid; ++l) std::memcpy(buf + l * n, &h[idx[l]], sizeof(H1));
     for (std::size_t q = valid * n; q < W * n; ++q) buf[q] = 0.0;
-    R comp[n];
-    for (std::size_t c = 0; c < n; ++c) comp[c] = lanes::generate<R>([&](std::size_t l) { return buf[l * n + c]; });
-    std::memcpy(static_cast<void*>(&out), comp, sizeof(HR));
+    detail::rows_to_lanes<R, n>(buf, out);
   }
 }
 
@@ -83,14 +95,8 @@ template <class R, class H1, class HR, class M>
 BURDEN_INLINE void store_lanes(const HR& in, const M& keep, std::size_t valid, H1* h, const std::uint32_t* idx) noexcept {
   constexpr std::size_t n = history_doubles<R, H1, HR>(), W = lanes::width<R>;
   if constexpr (n > 0) {
-    R comp[n];
-    std::memcpy(comp, static_cast<const void*>(&in), sizeof(HR));
-    alignas(64) double col[W];
     double buf[W * n];
-    for (std::size_t c = 0; c < n; ++c) {
-      lanes::store(lanes::select(keep, comp[c], 0.0), col);
-      for (std::size_t l = 0; l < W; ++l) buf[l * n + c] = col[l];
-    }
+    detail::lanes_to_rows<R, n>(in, keep, buf);
     for (std::size_t l = 0; l < valid; ++l) std::memcpy(static_cast<void*>(&h[idx[l]]), buf + l * n, sizeof(H1));
   }
 }

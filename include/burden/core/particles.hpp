@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -19,19 +20,19 @@ namespace burden {
 namespace field {
 struct Temperature {
   using value_type = double;  ///< K
-  static constexpr const char* name = "temperature";
+  static constexpr std::string_view name = "temperature";
 };
 struct HeatFlow {
   using value_type = double;  ///< W, summed over mechanisms each step
-  static constexpr const char* name = "heat_flow";
+  static constexpr std::string_view name = "heat_flow";
 };
 struct GasHeat {
   using value_type = double;  ///< W, the heat flow from the gas, held over a coupling interval
-  static constexpr const char* name = "gas_heat";
+  static constexpr std::string_view name = "gas_heat";
 };
 struct FluidForce {
   using value_type = Vec3;  ///< N, drag + pressure gradient from the gas
-  static constexpr const char* name = "fluid_force";
+  static constexpr std::string_view name = "fluid_force";
 };
 }  // namespace field
 

@@ -28,13 +28,14 @@
 #pragma once
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 #include "law.hpp"
 
 namespace burden::drag {
 
 struct Beetstra {
-  static constexpr const char* name = "beetstra";
+  static constexpr std::string_view name = "beetstra";
 
   /// The normalised drag force F(eps, Re) of eq. 16, Re >= 0.
   static double normalised_force(double eps, double re) noexcept {

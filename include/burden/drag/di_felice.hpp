@@ -25,13 +25,14 @@
 #pragma once
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 #include "law.hpp"
 
 namespace burden::drag {
 
 struct DiFelice {
-  static constexpr const char* name = "di_felice";
+  static constexpr std::string_view name = "di_felice";
   /// Which printed voidage exponent: Table 3.1's eps^-chi (default, see above) or eq. 3.7's
   /// eps^-(chi+1).
   enum class Exponent { table_3_1, eq_3_7 };

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // burden: umbrella header of the drag laws (pure correlations K(Input), kg/s). SI units.
-// The null policy drag::None lives in model.hpp.
+// The null policy drag::NoDrag lives in model.hpp.
 #pragma once
 #include "beetstra.hpp"
 #include "di_felice.hpp"

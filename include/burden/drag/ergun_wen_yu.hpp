@@ -21,6 +21,7 @@
 #pragma once
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 #include "law.hpp"
 
@@ -33,7 +34,7 @@ inline double schiller_naumann(double re) noexcept {
 }
 
 struct ErgunWenYu {
-  static constexpr const char* name = "ergun_wen_yu";
+  static constexpr std::string_view name = "ergun_wen_yu";
   static constexpr double eps_switch = 0.8;  ///< Gidaspow's switch: Ergun below, Wen & Yu at and above
   static constexpr double re_newton = 1000.0;  ///< Wen & Yu: C_d = 0.44 from here on
 

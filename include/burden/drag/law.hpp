@@ -14,6 +14,7 @@
 #include <cmath>
 #include <concepts>
 #include <string>
+#include <string_view>
 
 #include "../core/error.hpp"
 
@@ -37,7 +38,7 @@ inline double reynolds(const Input& in) noexcept { return in.rho * in.d * in.eps
 /// exactly 0, never NaN).
 template <class L>
 concept DragLaw = std::copy_constructible<L> && requires(const L& law, const Input& in) {
-  { L::name } -> std::convertible_to<const char*>;
+  { L::name } -> std::convertible_to<std::string_view>;
   { law.coefficient(in) } noexcept -> std::same_as<double>;
 };
 
@@ -65,7 +66,7 @@ double checked_coefficient(const L& law, const Input& in) {
     throw ParameterError("drag inputs", "parameter 'drag inputs' (d " + std::to_string(in.d) + " m, eps " +
                                             std::to_string(in.eps) + ", slip " + std::to_string(in.slip) +
                                             " m/s, rho " + std::to_string(in.rho) + " kg/m^3, mu " +
-                                            std::to_string(in.mu) + " Pa s) give " + L::name + " the coefficient " +
+                                            std::to_string(in.mu) + " Pa s) give " + std::string(L::name) + " the coefficient " +
                                             std::to_string(K) + " kg/s; allowed: inputs with a finite K >= 0");
   return K;
 }

@@ -32,6 +32,7 @@
 #include <numbers>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "../core/error.hpp"
@@ -82,7 +83,7 @@ double cell_distance2(const G& g, const Vec3& x, const std::array<int, 3>& q) no
 /// sliver behind an inclined wall), the particle goes to the unmasked neighbour its sphere reaches
 /// nearest to the centre, so its volume stays on the mesh; none reached: count = 0.
 struct Centroid {
-  static constexpr const char* name = "centroid";
+  static constexpr std::string_view name = "centroid";
 
   template <Grid G>
   void operator()(const G& g, const Vec3& x, double r, Weights& out) const noexcept {
@@ -140,7 +141,7 @@ void check_resolution(const G& grid, double rmax) {
 /// Parts of the sphere outside the mesh are dropped and the rest renormalised. r <= 0 (or not
 /// finite): treated as a point, as Centroid.
 struct DividedVolume {
-  static constexpr const char* name = "divided";
+  static constexpr std::string_view name = "divided";
 
   template <Grid G>
   void operator()(const G& g, const Vec3& x, double r, Weights& out) const noexcept {
@@ -198,7 +199,7 @@ struct DividedVolume {
 template <class P>
 concept PorosityMap = requires(const P& p, const Cartesian<2>& g2, const Cartesian<3>& g3, const Vec3& x,
                                double r, Weights& w) {
-  { P::name } -> std::convertible_to<const char*>;
+  { P::name } -> std::convertible_to<std::string_view>;
   { p(g2, x, r, w) } noexcept;
   { p(g3, x, r, w) } noexcept;
 };

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 #include "terms.hpp"
 
@@ -24,7 +25,7 @@ namespace burden::heat {
 /// half-spaces' constriction resistances 1/(4 k r_c) in series.
 struct StaticConduction {
   using term = heat::term::contact;
-  static constexpr const char* name = "static";
+  static constexpr std::string_view name = "static";
 
   /// The engine's call (heat/terms.hpp): eq. 3.20 over the share of the update the contact
   /// conducts statically (all of it without a collisional stage).
@@ -69,7 +70,7 @@ struct CollisionInput {
 /// is accurate through c1 = 0 (x = 0.555).
 struct CollisionalConduction {
   using term = heat::term::contact;
-  static constexpr const char* name = "collisional";
+  static constexpr std::string_view name = "collisional";
   /// The collisional stage comes first in a contact: static conduction gets the rest of the update.
   static constexpr bool claims_contact_time = true;
 
@@ -166,7 +167,7 @@ struct CollisionalConduction {
 /// eq. 3.20 with the Hertz radius sqrt(R_i overlap).
 struct WallConduction {
   using term = heat::term::wall;
-  static constexpr const char* name = "wall";
+  static constexpr std::string_view name = "wall";
   double wall(double radius, double overlap, double k_i, double k_wall) const noexcept {
     return StaticConduction{}.conductance(StaticConduction::hertz_contact_radius(radius, overlap), k_i, k_wall);
   }

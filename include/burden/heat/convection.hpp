@@ -15,6 +15,7 @@
 #include <cmath>
 #include <concepts>
 #include <numbers>
+#include <string_view>
 
 #include "../core/error.hpp"
 
@@ -45,7 +46,7 @@ inline double conductance_from_nusselt(double nu, const ConvectionInput& in) noe
 /// finite and >= 0 for every valid input, slip = 0 included.
 template <class L>
 concept ConvectionLaw = std::copy_constructible<L> && requires(const L& law, const ConvectionInput& in) {
-  { L::name } -> std::convertible_to<const char*>;
+  { L::name } -> std::convertible_to<std::string_view>;
   { law.nusselt(in) } noexcept -> std::same_as<double>;
   { law.conductance(in) } noexcept -> std::same_as<double>;
 };
@@ -55,7 +56,7 @@ concept ConvectionLaw = std::copy_constructible<L> && requires(const L& law, con
 /// limit of a sphere in still gas (the thesis calls it natural convection).
 struct NusseltThesis {
   using term = heat::term::gas;
-  static constexpr const char* name = "thesis";
+  static constexpr std::string_view name = "thesis";
   double a = 1.2;
   double b = 0.5;
 
@@ -71,7 +72,7 @@ struct NusseltThesis {
 /// single sphere (their evaporating drops, Re up to about 200).
 struct RanzMarshall {
   using term = heat::term::gas;
-  static constexpr const char* name = "ranz_marshall";
+  static constexpr std::string_view name = "ranz_marshall";
 
   double nusselt(const ConvectionInput& in) const noexcept {
     return 2.0 + 0.6 * std::sqrt(reynolds(in)) * std::cbrt(in.pr);
@@ -85,7 +86,7 @@ struct RanzMarshall {
 /// At Re = 0 it gives 7 - 10 eps + 5 eps^2: 2 at eps = 1 (the single sphere), 3.8 at eps = 0.4.
 struct Gunn {
   using term = heat::term::gas;
-  static constexpr const char* name = "gunn";
+  static constexpr std::string_view name = "gunn";
 
   double nusselt(const ConvectionInput& in) const noexcept {
     const double e = in.eps;

@@ -11,6 +11,7 @@
 #pragma once
 #include <cstddef>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "../core/material.hpp"
@@ -22,7 +23,7 @@ namespace burden::heat {
 
 struct ParticleFluidParticle {
   using term = heat::term::near;
-  static constexpr const char* name = "pfp";
+  static constexpr std::string_view name = "pfp";
   /// Tables per material pair (true) or the closed form for every pair.
   bool tabulated = true;
 

@@ -14,6 +14,7 @@
 #pragma once
 #include <algorithm>
 #include <numbers>
+#include <string_view>
 
 #include "terms.hpp"
 
@@ -21,7 +22,7 @@ namespace burden::heat {
 
 struct Radiation {
   using term = heat::term::environment;
-  static constexpr const char* name = "radiation";
+  static constexpr std::string_view name = "radiation";
   /// Stefan-Boltzmann constant, W/(m^2 K^4) (CODATA 2018, exact in the 2019 SI).
   static constexpr double sigma = 5.670374419e-8;
   /// The thesis's particle emissivity (section 3.5); Material::emissivity holds each material's.

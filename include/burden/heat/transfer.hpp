@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <vector>
@@ -104,7 +105,7 @@ struct Rates<Transfer<Ms...>> {
   template <class M>
   static constexpr std::size_t index = index_of_v<M, type_list<Ms...>>;
   /// The mechanisms' names, in the list's order.
-  static constexpr std::array<const char*, size> names{Ms::name...};
+  static constexpr std::array<std::string_view, size> names{Ms::name...};
 
   /// M's HER, or 0 for a mechanism the policy does not have.
   template <class M>

@@ -17,11 +17,12 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 namespace burden::heat {
 
 struct FluidWall {
-  static constexpr const char* name = "dittus_boelter";
+  static constexpr std::string_view name = "dittus_boelter";
   /// The laminar floor of Nu_D (uniform wall temperature).
   double laminar_nusselt = 3.66;
 

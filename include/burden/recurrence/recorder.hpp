@@ -107,7 +107,7 @@ class Recorder {
     for (std::size_t k = 0; k < gas.inlet_count(); ++k) r.inlet_temperature.push_back(gas.settings().inlets[k].temperature);
     r.gas_heat_capacity = gas.settings().gas.heat_capacity;
     r.wall_temperature = gas.settings().wall_temperature;
-    for (const char* name : heat::Rates<policy_type>::names) r.mechanisms.emplace_back(name);
+    for (const std::string_view name : heat::Rates<policy_type>::names) r.mechanisms.emplace_back(name);
     for (std::size_t k = 0; k < n_pair; ++k) r.pair_mechanisms.push_back(r.mechanisms[S::thermal_type::pair_mechanism(k)]);
     r.frame_interval = s_.frame_interval;
     exchanges_ = solver.coupling().exchanges();
