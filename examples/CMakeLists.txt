@@ -140,6 +140,16 @@ if(BURDEN_BUILD_TESTS)
                        FIXTURES_REQUIRED "example_rs_slot;example_discharge_rate;example_burden_distribution"
                        PASS_REGULAR_EXPRESSION "\\| again \\| 0 \\| 0 \\| 100\\.0 % \\| [^|]+ \\| 0 / 0 \\|")
 
+  # The redesign's check (issue 24): each tiny run writes what the build before it wrote, every CSV
+  # cell and .pvd byte the same (tolerance 0). A change that alters the arithmetic on purpose
+  # writes new files into golden/ (golden/README.md says how) and says so in its commit.
+  foreach(name rs_slot discharge_rate burden_distribution sticking)
+    add_test(NAME "example: ${name} tiny writes what golden/ holds"
+             COMMAND check_example_outputs ${_ex}/${name} --close-to ${CMAKE_CURRENT_SOURCE_DIR}/golden/${name} 0)
+    set_tests_properties("example: ${name} tiny writes what golden/ holds" PROPERTIES LABELS "example;slow" TIMEOUT 60
+                         FIXTURES_REQUIRED "example_${name}")
+  endforeach()
+
   # Every numeric option of every driver through its boundaries and past them, with --check-options
   # (parse, check, print the settings; no run): each value past a boundary refused by the option's
   # name, each on one accepted and used (check_options.cmake reads options/*.cases). Seconds.

@@ -35,7 +35,7 @@ endfunction()
 
 # Every test folder mirrors include/burden/.
 # stiff/ is the suite of stiff and extreme cases and the fuzz test, across the areas.
-foreach(area core contact neighbor boundary fluid io analysis report scenes system drag heat recurrence parallel stiff)
+foreach(area core contact neighbor boundary fluid io analysis report scenes system drag heat stage recurrence parallel stiff)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -19,3 +19,4 @@
 #include "heat/engine.hpp"
 #include "model.hpp"
 #include "solver.hpp"
+#include "stage/conversion.hpp"

@@ -6,7 +6,8 @@
 //                    using grid = fluid::Cartesian<2>; using porosity = fluid::DividedVolume; };
 //
 // Slots a model leaves out default to their null policy, which adds no field and no loop. The
-// particle fields are the union of what the chosen policies declare.
+// particle fields are the union of what the chosen policies declare. A model may add per-step
+// physics of its own as stages (stage/stage.hpp): `using stages = type_list<stage::Conversion>;`.
 #pragma once
 #include "contact/law.hpp"
 #include "core/particles.hpp"
@@ -38,6 +39,10 @@ template <class M> struct porosity_of { using type = void; };
 template <class M> requires requires { typename M::porosity; } struct porosity_of<M> { using type = typename M::porosity; };
 template <class M> struct gas_part_of { using type = void; };
 template <class M> requires requires { typename M::gas_part; } struct gas_part_of<M> { using type = typename M::gas_part; };
+template <class M> struct model_stages_of { using type = type_list<>; };
+template <class M> requires requires { typename M::stages; } struct model_stages_of<M> { using type = typename M::stages; };
+template <class List> struct fields_of_each;
+template <class... S> struct fields_of_each<type_list<S...>> { using type = join_t<fields_of_t<S>...>; };
 template <class M> struct extra_of { using type = type_list<>; };
 template <class M> requires requires { typename M::extra_fields; } struct extra_of<M> { using type = typename M::extra_fields; };
 }  // namespace detail
@@ -62,8 +67,10 @@ struct ModelTraits {
                 "a model with a drag law needs a gas mesh: using grid = fluid::Cartesian<2> (or <3>)");
   static_assert(has_gas || std::is_void_v<grid>, "a model with a gas mesh needs a drag law (using drag = ...)");
   using gas_fields = std::conditional_t<has_gas, type_list<field::FluidForce>, type_list<>>;
+  /// The model's own stages (stage/stage.hpp), run after the built-in heat and gas stages.
+  using stages = typename detail::model_stages_of<M>::type;
   using fields = join_t<fields_of_t<contact>, fields_of_t<heat>, fields_of_t<drag>, gas_fields,
-                        typename detail::extra_of<M>::type>;
+                        typename detail::extra_of<M>::type, typename detail::fields_of_each<stages>::type>;
   using particles = Particles<fields>;
   static constexpr bool has_heat = !std::is_same_v<heat, ::burden::heat::NoHeat>;
 };

@@ -10,9 +10,11 @@
 //      half kick the step began with), so damped contacts are second order in dt;
 //   4. second half kick; a non-finite state stops the run and restores the last good state (on
 //      ranks, parallel/domain.hpp: every rank, once the ranks agree);
-//   5. with gas (a drag law in the model): every coupling interval, porosity and drag to the mesh,
-//      one gas step, drag and pressure-gradient force back to the particles (fluid/coupling.hpp),
-//      held over the next interval. A scene without gas compiles none of it.
+//   5. the model's stages, in order (stage/stage.hpp): with heat mechanisms the thermal update
+//      every heat interval (stage/heat.hpp), with a drag law the gas coupling every coupling
+//      interval (stage/gas.hpp: porosity and drag to the mesh, one gas step, the fluid force back
+//      to the particles, held over the next interval), then the model's own stages. A scene
+//      without gas or heat compiles none of them.
 #pragma once
 #include <algorithm>
 #include <chrono>
@@ -42,12 +44,16 @@
 #include "core/eigen_threads.hpp"
 #include "core/error.hpp"
 #include "core/material.hpp"
+#include "core/policy_name.hpp"
 #include "core/timestep.hpp"
 #include "fluid/coupling.hpp"
 #include "heat/engine.hpp"
 #include "model.hpp"
 #include "neighbor/cell_grid.hpp"
 #include "neighbor/neighbor_list.hpp"
+#include "stage/gas.hpp"
+#include "stage/heat.hpp"
+#include "stage/stage.hpp"
 
 namespace burden {
 
@@ -136,21 +142,6 @@ struct coupling_of<T, true> {
   using part = std::conditional_t<std::is_void_v<typename T::gas_part>, fluid::WholeGrid, typename T::gas_part>;
   using type = fluid::Coupling<typename T::drag, porosity, T::grid::dim, heat::convection_t<typename T::heat>, part>;
 };
-/// A policy's name for a checkpoint's composition string ("?" for a policy without one).
-template <class T>
-std::string policy_name() {
-  if constexpr (requires { { T::name() } -> std::convertible_to<std::string>; }) return T::name();
-  else if constexpr (requires { std::string(T::name); }) return std::string(T::name);
-  else return "?";
-}
-template <class H> struct heat_names { static std::string get() { return "none"; } };
-template <class... Ms> struct heat_names<heat::Transfer<Ms...>> {
-  static std::string get() {
-    std::string s;
-    ((s += (s.empty() ? "" : "+") + policy_name<Ms>()), ...);
-    return s;
-  }
-};
 /// A cold solver holds no thermal engine.
 struct NoThermalEngine {};
 template <class T, bool = T::has_heat>
@@ -160,6 +151,15 @@ struct thermal_of<T, true> { using type = heat::Engine<typename T::heat>; };
 /// A contact's thermal history as it migrates between ranks (none without heat).
 template <class E> struct carried_of { struct type { std::uint64_t key; }; };
 template <class H> struct carried_of<heat::Engine<H>> { using type = typename heat::Engine<H>::carried_type; };
+/// A model's stages in the order they run after the DEM step: heat before gas (the gas's held
+/// heat is spent over its whole interval before the next exchange), then the model's own.
+template <class Model, class Coupling, bool Convection>
+struct stages_of {
+  using T = ModelTraits<Model>;
+  using type = join_t<std::conditional_t<T::has_heat, type_list<stage::Heat<typename T::heat>>, type_list<>>,
+                      std::conditional_t<T::has_gas, type_list<stage::Gas<Coupling, Convection>>, type_list<>>,
+                      typename T::stages>;
+};
 }  // namespace detail
 
 template <class Model>
@@ -177,17 +177,23 @@ class Solver {
   static constexpr bool has_heat = traits::has_heat;
   static constexpr bool has_convection = has_heat && !std::is_void_v<heat::convection_t<typename traits::heat>>;
   static_assert(!has_convection || has_gas, "a convection law needs the gas: give the model a drag law and a grid");
+  /// The built-in stages' types (only those the model has are in stages_type).
+  using heat_stage = stage::Heat<typename traits::heat>;
+  using gas_stage = stage::Gas<coupling_type, has_convection>;
+  /// The stages the step runs after the DEM step, in order (stage/stage.hpp).
+  using stages_type = typename detail::stages_of<Model, coupling_type, has_convection>::type;
 
   /// A scene without gas.
   Solver(MaterialTable materials, Walls walls, Settings settings, law_type law = {}) requires(!has_gas)
-      : materials_(std::move(materials)), walls_(std::move(walls)), settings_(settings), law_(law) {
+      : materials_(std::move(materials)), walls_(std::move(walls)), settings_(validated(std::move(settings))),
+        law_(law), stages_(make_stages(detail::NoGasCoupling{})) {
     validate_scene();
   }
   /// A scene with gas: the coupling holds the mesh, the gas settings and the coupling interval.
   Solver(MaterialTable materials, Walls walls, Settings settings, coupling_type coupling, law_type law = {})
     requires(has_gas)
-      : materials_(std::move(materials)), walls_(std::move(walls)), settings_(settings), law_(law),
-        coupling_(std::move(coupling)) {
+      : materials_(std::move(materials)), walls_(std::move(walls)), settings_(validated(std::move(settings))),
+        law_(law), stages_(make_stages(std::move(coupling))) {
     validate_scene();
   }
 
@@ -265,16 +271,8 @@ class Solver {
     check_initial_overlaps();
     kick_.assign(p_.size(), Vec3{});  // the velocities are the step's end already
     compute_forces();
-    if constexpr (has_heat) {
-      thermal_.check(materials_);
-      heat_capacity_.clear();
-      for (std::size_t k = 0; k < materials_.size(); ++k) heat_capacity_.push_back(materials_[k].heat_capacity);
-      if constexpr (has_gas) thermal_.gas_conductivity_ = coupling_.gas().settings().gas.conductivity;
-    }
-    if constexpr (has_gas) {
-      coupling_.check(p_, owned_count());
-      couple();
-    }
+    StageHost host(*this);
+    stage::for_each(stages_, [&](auto& s) { stage::prepare(s, host); });
     prepared_ = true;
     keep_good_state();
   }
@@ -339,11 +337,10 @@ class Solver {
     // parallel/: before a stage that communicates or a keep, every rank knows of a failure on any
     // (otherwise the next step's exchange agrees, on the rebuild's reduction)
     if (settle_ && stage_due()) settle_();
-    // heat first: the gas's held heat is spent over its whole interval before the next exchange
-    if constexpr (has_heat)
-      if (step_ % static_cast<std::uint64_t>(settings_.heat.interval) == 0) thermal_update();
-    if constexpr (has_gas)
-      if (step_ % static_cast<std::uint64_t>(coupling_.settings().interval) == 0) couple();
+    StageHost host(*this);
+    stage::for_each(stages_, [&](auto& s) {
+      if (s.due(host)) s.run(host);
+    });
     if (settings_.keep_state_every && step_ % settings_.keep_state_every == 0) keep_good_state();
   }
 
@@ -405,7 +402,7 @@ class Solver {
   }
   /// With gas: the reductions that make each coupling step the whole domain's while this rank
   /// maps only its owned particles (fluid::SplitRanks; the mesh is replicated on every rank).
-  void set_reduce_cells(fluid::SplitRanks ranks) requires(has_gas) { ranks_ = std::move(ranks); }
+  void set_reduce_cells(fluid::SplitRanks ranks) requires(has_gas) { stage<gas_stage>().set_ranks(std::move(ranks)); }
   /// Contact histories (keyed by id pair, seen from the lower id) to restore at the next build:
   /// those a migrating particle brings along.
   template <class Pairs, class WallPairs>
@@ -462,11 +459,9 @@ class Solver {
     dt_rmax_ = whole.dt_rmax_;
     dt_count_ = whole.dt_count_;
     prepared_ = whole.prepared_;
-    if constexpr (has_gas) coupling_ = whole.coupling_;
-    if constexpr (has_heat) {
-      thermal_ = whole.thermal_;
-      heat_capacity_ = whole.heat_capacity_;  // loaded prepared: as Solver::load derives them
-    }
+    restore_stages(whole.kept_stages());  // the stages' state, not this rank's wiring of them
+    StageHost host(*this);
+    stage::for_each(stages_, [&](auto& s) { stage::loaded(s, host); });
     dirty_ = true;
     lists_ = {};
     good_.reset();
@@ -477,7 +472,7 @@ class Solver {
   bool prepared() const noexcept { return prepared_; }
   /// The thermal update across ranks (heat/transfer.hpp's Halo): with one set, the update solves
   /// for the owned temperatures only, with the other ranks.
-  void set_heat_halo(heat::Halo h) requires(has_heat) { heat_halo_ = std::move(h); }
+  void set_heat_halo(heat::Halo h) requires(has_heat) { stage<heat_stage>().set_halo(std::move(h)); }
 
   // ---- reading the state ----
 
@@ -518,13 +513,22 @@ class Solver {
     return std::nullopt;
   }
   int threads() const noexcept { return threads_used(); }
+  /// A stage of stages_type (a model's own stages' parameters are set through it).
+  template <class S>
+  S& stage() noexcept {
+    return std::get<S>(stages_);
+  }
+  template <class S>
+  const S& stage() const noexcept {
+    return std::get<S>(stages_);
+  }
   /// The gas phase and its coupling (only in a scene with gas).
-  const coupling_type& coupling() const noexcept requires(has_gas) { return coupling_; }
-  coupling_type& coupling() noexcept requires(has_gas) { return coupling_; }
-  const auto& gas() const noexcept requires(has_gas) { return coupling_.gas(); }
+  const coupling_type& coupling() const noexcept requires(has_gas) { return stage<gas_stage>().coupling(); }
+  coupling_type& coupling() noexcept requires(has_gas) { return stage<gas_stage>().coupling(); }
+  const auto& gas() const noexcept requires(has_gas) { return coupling().gas(); }
   /// The thermal engine: heat rates by mechanism, totals (only with heat).
-  const thermal_type& thermal() const noexcept requires(has_heat) { return thermal_; }
-  thermal_type& thermal() noexcept requires(has_heat) { return thermal_; }
+  const thermal_type& thermal() const noexcept requires(has_heat) { return stage<heat_stage>().engine(); }
+  thermal_type& thermal() noexcept requires(has_heat) { return stage<heat_stage>().engine(); }
 
   /// Translational plus rotational kinetic energy of the mobile particles, J.
   double kinetic_energy() const {
@@ -565,8 +569,7 @@ class Solver {
     if (!good_) return;
     p_ = good_->particles;
     lists_ = good_->lists;
-    if constexpr (has_gas) coupling_ = good_->coupling;
-    if constexpr (has_heat) thermal_ = good_->thermal;
+    restore_stages(good_->stages);
     time_ = good_->time;
     step_ = good_->step;
     ghost_begin_ = good_->ghost_begin;
@@ -577,26 +580,25 @@ class Solver {
   // ---- checkpoints (io/checkpoint.hpp: io::save_checkpoint, io::load_checkpoint) ----
 
   /// What a checkpoint of this model must match: contact law and history size, particle fields,
-  /// drag law, porosity map and mesh dimension, heat mechanisms. Two models of the same
-  /// composition read each other's checkpoints.
+  /// drag law, porosity map and mesh dimension, heat mechanisms, the model's own stages. Two
+  /// models of the same composition read each other's checkpoints. The text is that of earlier
+  /// builds for every model they could build ("no gas", "no heat" where a built-in stage is absent).
   static std::string checkpoint_composition() {
-    std::string s = "burden::Solver; contact " + detail::policy_name<law_type>() + " (history " +
+    std::string s = "burden::Solver; contact " + policy_name<law_type>() + " (history " +
                     std::to_string(HistoryArray<history_type>::stored ? sizeof(history_type) : 0) +
                     " bytes); fields [" + particles_type::field_names() + "]";
-    if constexpr (has_gas)
-      s += "; gas " + detail::policy_name<typename coupling_type::drag_type>() + " drag, " +
-           detail::policy_name<typename coupling_type::map_type>() + " porosity, " +
-           std::to_string(coupling_type::grid_type::dim) + "-D mesh";
-    else
-      s += "; no gas";
-    if constexpr (has_heat) s += "; heat " + detail::heat_names<typename traits::heat>::get();
+    if constexpr (has_gas) s += gas_stage::composition();
+    else s += "; no gas";
+    if constexpr (has_heat) s += heat_stage::composition();
     else s += "; no heat";
+    stage::for_each_type<typename traits::stages>([&]<class S>() { s += stage::composition<S>(); });
     return s;
   }
 
   /// Write the state as sections of `w` (an io::CheckpointWriter): "scene" (the shape a reader
-  /// checks), "solver" (time, step, counters), "particles", "contacts", and with gas "gas" and
-  /// "coupling", with heat "heat". The last good state is not written (a restart keeps a new one).
+  /// checks), "solver" (time, step, counters), "particles", "contacts", then the stages' own (with
+  /// heat "heat", with gas "gas" and "coupling"). The last good state is not written (a restart
+  /// keeps a new one).
   template <class W>
   void save(W& w) const {
     auto& sc = w.section("scene");
@@ -610,11 +612,7 @@ class Solver {
     p_.for_each_array([&](const auto& a) { ps.put(a); });
     lists_.save(w.section("contacts").reserve(lists_.pair_count() * (4 + sizeof(history_type)) +
                                               p_.size() * (4 + 8 + sizeof(Vec3)) + 1024));
-    if constexpr (has_gas) {
-      auto& gas = w.section("gas");
-      coupling_.save(gas, w.section("coupling"));
-    }
-    if constexpr (has_heat) thermal_.save(w.section("heat"));
+    stage::for_each(stages_, [&](const auto& s) { stage::save(s, w); });
   }
 
   /// The box of the scene a checkpoint holds (its "scene" section, through `r`: an
@@ -673,26 +671,13 @@ class Solver {
     if (t.prepared_ && !t.dirty_ && (t.lists_.offset.size() != n + 1 || t.lists_.build_positions().size() != n))
       cs.fail("the lists were built for " + std::to_string(t.lists_.build_positions().size()) + " particles, the "
               "checkpoint holds " + std::to_string(n));
-    if constexpr (has_gas) {
-      auto gas = r.section("gas");
-      auto own = r.section("coupling");
-      t.coupling_.load(gas, own);
-      gas.finish();
-      own.finish();
-    }
-    if constexpr (has_heat) {
-      auto th = r.section("heat");
-      t.thermal_.load(th);
-      th.finish();
-    }
+    stage::for_each(t.stages_, [&](auto& s) { stage::load(s, r); });
     *this = std::move(t);
     if (prepared_) {  // what prepare() derives from the scene, without touching the state
       build_pair_table();
       analyse_time_step();
-      if constexpr (has_heat) {
-        heat_capacity_.clear();
-        for (std::size_t k = 0; k < materials_.size(); ++k) heat_capacity_.push_back(materials_[k].heat_capacity);
-      }
+      StageHost host(*this);
+      stage::for_each(stages_, [&](auto& s) { stage::loaded(s, host); });
       keep_good_state();
     }
   }
@@ -728,19 +713,82 @@ class Solver {
   }
 
  private:
+  using stages_tuple = typename stage::tuple_of<stages_type>::stages;
+  using kept_tuple = typename stage::tuple_of<stages_type>::kept;
+
+ public:
+  /// What a stage may read and touch of the solver when it runs (stage/stage.hpp).
+  class StageHost {
+   public:
+    static constexpr bool has_gas = Solver::has_gas;
+    static constexpr bool has_heat = Solver::has_heat;
+    explicit StageHost(Solver& s) noexcept : s_(s) {}
+    particles_type& particles() noexcept { return s_.p_; }
+    const particles_type& particles() const noexcept { return s_.p_; }
+    const MaterialTable& materials() const noexcept { return s_.materials_; }
+    const Walls& walls() const noexcept { return s_.walls_; }
+    const Settings& settings() const noexcept { return s_.settings_; }
+    const NeighborList<history_type>& lists() const noexcept { return s_.lists_; }
+    double skin() const noexcept { return s_.skin_; }
+    double time() const noexcept { return s_.time_; }     ///< s, at the end of the step just done
+    std::uint64_t step() const noexcept { return s_.step_; }  ///< the steps done, this one counted
+    std::size_t owned_count() const noexcept { return s_.owned_count(); }
+    int threads() const noexcept { return s_.threads_used(); }
+    /// The gas, which the heat stage reads at each particle.
+    const coupling_type& coupling() const noexcept requires(has_gas) { return s_.coupling(); }
+    /// J/(kg K) per material, which the gas stage's heat exchange reads.
+    const std::vector<double>& heat_capacities() const noexcept requires(has_heat) {
+      return s_.template stage<heat_stage>().heat_capacities();
+    }
+    template <class S>
+    S& stage() noexcept {
+      return s_.template stage<S>();
+    }
+    /// A failing stage restores the last good state (the particles, the lists and every stage's
+    /// kept part) before it throws.
+    void restore_good_state() { s_.restore_good_state(); }
+    std::uint64_t good_state_step() const noexcept { return s_.good_state_step(); }
+
+   private:
+    Solver& s_;
+  };
+
+ private:
   struct GoodState {
     particles_type particles;
     NeighborList<history_type> lists;
-    [[no_unique_address]] coupling_type coupling;
-    [[no_unique_address]] thermal_type thermal;
+    kept_tuple stages;
     double time;
     std::uint64_t step;
     std::size_t ghost_begin;  ///< parallel/: the store's ghosts then
   };
 
+  static Settings validated(Settings s) {
+    s.validate();
+    return s;
+  }
+  /// The stages, each built from what it needs: the gas stage from the coupling, the heat stage
+  /// from the heat settings, a model's own from the settings where it takes them.
+  template <class C>
+  stages_tuple make_stages(C&& coupling) const {
+    auto make = [&]<class S>() {
+      if constexpr (std::is_same_v<S, gas_stage> && has_gas) return S(std::forward<C>(coupling));
+      else if constexpr (std::is_same_v<S, heat_stage> && has_heat) return S(settings_.heat);
+      else if constexpr (std::is_constructible_v<S, const Settings&>) return S(settings_);
+      else return S{};
+    };
+    return [&]<class... S>(type_list<S...>*) { return stages_tuple{make.template operator()<S>()...}; }(
+        static_cast<stages_type*>(nullptr));
+  }
+  kept_tuple kept_stages() const {
+    return [&]<std::size_t... I>(std::index_sequence<I...>) { return kept_tuple{stage::keep(std::get<I>(stages_))...}; }(
+        std::make_index_sequence<std::tuple_size_v<stages_tuple>>{});
+  }
+  void restore_stages(const kept_tuple& k) {
+    stage::for_each_kept(stages_, k, [](auto& s, const auto& kept) { stage::restore(s, kept); });
+  }
+
   void validate_scene() {
-    settings_.validate();
-    if constexpr (has_heat) thermal_ = thermal_type(typename traits::heat{}, settings_.heat);
     require("materials count", static_cast<double>(materials_.size()), Range::closed(1, 65535));
     walls_.validate(materials_.size());
   }
@@ -749,75 +797,6 @@ class Solver {
   BURDEN_INLINE Vec3 total_force(long i) const noexcept {
     if constexpr (has_gas) return p_.f[i] + p_.template get<field::FluidForce>()[i];
     else return p_.f[i];
-  }
-
-  /// One coupling step: the gas advances over the interval that ends now. A gas solve that does
-  /// not converge restores the last good state (particles and gas) and rethrows.
-  void couple() requires(has_gas) {
-    const double dt_gas = settings_.dt * coupling_.settings().interval;
-    // a serial run takes SerialRanks: the exchange compiles with no reduction at all
-    auto exchange = [&](const auto& ranks) {
-      if constexpr (has_convection) {
-        const fluid::ThermalExchange hx{p_.template get<field::Temperature>(), heat_capacity_,
-                                        p_.template get<field::GasHeat>()};
-        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>(), &hx, owned_count(), ranks);
-      } else {
-        coupling_.exchange(p_, dt_gas, time_ + dt_gas, p_.template get<field::FluidForce>(), nullptr, owned_count(),
-                           ranks);
-      }
-    };
-    const EigenThreads eigen_threads(threads_used());  // the gas solve's Krylov products too
-    try {
-      if (ranks_) exchange(ranks_);
-      else exchange(fluid::SerialRanks{});
-    } catch (const ConvergenceError&) {
-      restore_good_state();
-      throw;
-    }
-  }
-
-  /// The particles' thermal update over heat.interval steps (heat/transfer.hpp). A temperature
-  /// that goes non-finite or non-positive stops the run at the last good state.
-  void thermal_update() requires(has_heat) {
-    const double dt_th = settings_.dt * settings_.heat.interval;
-    auto gas_at = [this](const Vec3& x) {
-      if constexpr (has_gas) {
-        const auto& g = coupling_.gas();
-        const auto q = g.grid().cell_of(x);
-        const std::size_t c = g.grid().index(q[0], q[1], q[2]);
-        return heat::GasView{g.temperature()[c], g.void_fraction()[c]};
-      } else {
-        return heat::GasView{settings_.heat.ambient_temperature, settings_.heat.ambient_void_fraction};
-      }
-    };
-    auto walls = [this](auto&& fn) {
-      for (std::size_t k = 0; k < lists_.wall_pair_count(); ++k) {
-        const std::uint32_t i = lists_.wall_particle[k];
-        const std::size_t w = lists_.wall_index[k];
-        const WallHit hit = walls_.hit(w, p_.x[i]);
-        if (std::isfinite(hit.distance)) fn(std::size_t(i), w, hit.distance, std::size_t(walls_.material(w)));
-      }
-    };
-    heat::Halo* halo = heat_halo_ ? &*heat_halo_ : nullptr;
-    if (halo) {  // the ghosts' velocities are half a kick behind: a new contact's impact needs them
-      halo->owned = owned_count();
-      halo->refresh();
-    }
-    thermal_.set_threads(threads_used());
-    thermal_.update(p_, materials_, settings_.box, dt_th, gas_at, walls, lists_, skin_, halo);
-    long bad = thermal_.bad_particle();
-    std::uint64_t id = bad >= 0 ? p_.id[static_cast<std::size_t>(bad)] : 0;
-    if (halo) {  // a bad temperature on any rank stops every rank
-      const double worst = halo->max(bad >= 0 ? static_cast<double>(id) : -1.0);
-      bad = worst >= 0.0 ? 0 : -1;
-      id = bad >= 0 ? static_cast<std::uint64_t>(worst) : 0;
-    }
-    if (bad >= 0) {
-      thermal_.clear_bad();
-      const std::uint64_t at = step_;
-      restore_good_state();
-      throw NonFiniteError(at, id, "temperature", good_ ? good_->step : 0);
-    }
   }
 
   /// The threaded paths pay off only for enough particles.
@@ -1450,8 +1429,8 @@ class Solver {
 
   void keep_good_state() {
     if (settings_.keep_state_every == 0) return;
-    if (!good_) good_.emplace(GoodState{p_, lists_, coupling_, thermal_, time_, step_, ghost_begin_});
-    else *good_ = GoodState{p_, lists_, coupling_, thermal_, time_, step_, ghost_begin_};
+    if (!good_) good_.emplace(GoodState{p_, lists_, kept_stages(), time_, step_, ghost_begin_});
+    else *good_ = GoodState{p_, lists_, kept_stages(), time_, step_, ghost_begin_};
     if (driver_state_) driver_state_(false);
   }
 
@@ -1466,11 +1445,11 @@ class Solver {
     throw NonFiniteError(f.step, f.id, f.field, good_ ? good_->step : 0);
   }
 
-  /// Whether this step (just counted) runs a heat or gas stage or keeps a good state.
-  bool stage_due() const noexcept {
+  /// Whether this step (just counted) runs a stage or keeps a good state.
+  bool stage_due() noexcept {
     bool due = settings_.keep_state_every && step_ % settings_.keep_state_every == 0;
-    if constexpr (has_heat) due = due || step_ % static_cast<std::uint64_t>(settings_.heat.interval) == 0;
-    if constexpr (has_gas) due = due || step_ % static_cast<std::uint64_t>(coupling_.settings().interval) == 0;
+    const StageHost host(*this);
+    stage::for_each(stages_, [&](const auto& s) { due = due || s.due(host); });
     return due;
   }
 
@@ -1478,9 +1457,7 @@ class Solver {
   Walls walls_;
   Settings settings_;
   law_type law_;
-  [[no_unique_address]] coupling_type coupling_;
-  [[no_unique_address]] thermal_type thermal_;
-  std::vector<double> heat_capacity_;  ///< J/(kg K) per material (with heat)
+  stages_tuple stages_;
   particles_type p_;
   std::vector<pair_params> pair_tab_;
   std::vector<double> share_tab_;  ///< MaterialPair::share per (a, b), as pair_tab_
@@ -1504,9 +1481,6 @@ class Solver {
   std::function<void()> settle_;        ///< parallel/ only: the ranks agree on failures
   std::function<void(bool)> driver_state_;  ///< parallel/ only: the driver's state kept / restored
   std::optional<Failure> pending_;      ///< parallel/ only: a failure not yet agreed
-  [[no_unique_address]] std::conditional_t<has_gas, fluid::SplitRanks, detail::NoGasCoupling> ranks_;  ///< parallel/ only
-  [[no_unique_address]] std::conditional_t<has_heat, std::optional<heat::Halo>, detail::NoGasCoupling>
-      heat_halo_;  ///< parallel/ only, with heat
   std::size_t ghost_begin_ = std::numeric_limits<std::size_t>::max();  ///< parallel/ only
   double skin_ = 0;
   double time_ = 0;

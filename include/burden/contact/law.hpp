@@ -190,7 +190,9 @@ concept ContactLaw = requires { typename L::Pair; typename L::History; L::has_hi
   { law(p, g, h) } -> std::same_as<Result>;
 };
 
-/// The thesis's law: damped Hertz, the Table 3.1 tangential law, constant rolling torque.
-using ThesisLaw = Law<HertzDamped, ThesisTangential, ConstantRolling, NoCohesion>;
+/// Damped Hertz, Mindlin-Deresiewicz partial slip and a constant rolling torque: the thesis's law
+/// (Table 3.1), by its physics and by the thesis's name.
+using HertzMindlinDeresiewicz = Law<HertzDamped, MindlinDeresiewicz, ConstantRolling, NoCohesion>;
+using ThesisLaw = HertzMindlinDeresiewicz;
 
 }  // namespace burden::contact

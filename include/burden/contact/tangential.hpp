@@ -85,13 +85,15 @@ struct NoTangential {
   }
 };
 
-/// The thesis's tangential law (Table 3.1; Zhu et al. 2007, after Mindlin & Deresiewicz):
+/// Mindlin and Deresiewicz's partial slip in the form of Zhu et al. 2007, the thesis's tangential
+/// law (Table 3.1; its name there, ThesisTangential, is an alias):
 ///   f_et = mu_s |f_en| (1 - (1 - s/s_max)^1.5) t,   s_max = mu_s d_n (2 - nu) / (2 (1 - nu)),
 ///   f_dt = c_t sqrt(6 mu_s m_ij |f_en| sqrt(1 - s/s_max) / s_max) v_t,
 /// and pure Coulomb sliding mu_s |f_en| once s >= s_max (s stays clamped there). Tangential
 /// damping c_t is not given by the thesis: by default it equals the normal c_n of the pair's e.
 /// The sum of spring and dashpot is capped at mu_s |f_en| as well.
-struct ThesisTangential {
+struct MindlinDeresiewicz {
+  /// The name checkpoints of every build carry (the thesis's law, whatever the C++ name).
   static constexpr std::string_view name = "thesis_tangential";
   using History = TangentialHistory;
   template <class R>
@@ -141,6 +143,8 @@ struct ThesisTangential {
     return lanes::select(idle, V{}, lanes::select(slide, f_max * t, f));
   }
 };
+/// The thesis's name for it (Table 3.1).
+using ThesisTangential = MindlinDeresiewicz;
 
 /// Linear-history Mindlin law (Mindlin 1949; as in LAMMPS `tangential mindlin` and EDEM's
 /// Hertz-Mindlin): k_t = 8 G* a, a = sqrt(R* d_n); f = k_t s + gamma_t v_t with

@@ -51,11 +51,13 @@ concept ConvectionLaw = std::copy_constructible<L> && requires(const L& law, con
   { law.conductance(in) } noexcept -> std::same_as<double>;
 };
 
-/// The thesis's eq. 3.16: Nu = 2 + a Re^b Pr^(1/3), a = 1.2, b = 0.5 (section 3.5, "based on the
-/// recent literature data"; Zhou, Yu & Zulli, AIChE J. 55 (2009) 868). The 2 is the conduction
-/// limit of a sphere in still gas (the thesis calls it natural convection).
-struct NusseltThesis {
+/// Zhou, Yu & Zulli, AIChE J. 55 (2009) 868: Nu = 2 + a Re^b Pr^(1/3), a = 1.2, b = 0.5, the
+/// thesis's eq. 3.16 (section 3.5, "based on the recent literature data"; its name there,
+/// NusseltThesis, is an alias). The 2 is the conduction limit of a sphere in still gas (the thesis
+/// calls it natural convection).
+struct ZhouYuZulli {
   using term = heat::term::gas;
+  /// The name checkpoints of every build carry (the thesis's law, whatever the C++ name).
   static constexpr std::string_view name = "thesis";
   double a = 1.2;
   double b = 0.5;
@@ -67,6 +69,8 @@ struct NusseltThesis {
   }
   double conductance(const ConvectionInput& in) const noexcept { return conductance_from_nusselt(nusselt(in), in); }
 };
+/// The thesis's name for it (eq. 3.16).
+using NusseltThesis = ZhouYuZulli;
 
 /// Ranz & Marshall, Chem. Eng. Prog. 48 (1952) 141 and 173: Nu = 2 + 0.6 Re^(1/2) Pr^(1/3), for a
 /// single sphere (their evaporating drops, Re up to about 200).
