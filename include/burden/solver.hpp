@@ -208,6 +208,11 @@ class Solver {
       require("particle.w", s.w[k], Range::finite(), "rad/s");
     }
     materials_.check_index(s.material);
+    if (materials_[s.material].rigid)
+      throw ParameterError("particle.material", "parameter 'particle.material' = " + std::to_string(s.material) +
+                                                    " is material '" + materials_[s.material].name +
+                                                    "', which is rigid; allowed: a material that is not "
+                                                    "(Material::rigid is for walls)");
     for (int k = 0; k < 3; ++k)
       if (!settings_.box.periodic[k] && !(s.x[k] >= settings_.box.lo[k] && s.x[k] <= settings_.box.hi[k])) {
         static const char* axis[3] = {"x", "y", "z"};
@@ -266,6 +271,7 @@ class Solver {
     }
     build_pair_table();
     analyse_time_step();
+    warn_mixing();
     check_periodic_lengths();
     rebuild();
     check_initial_overlaps();
@@ -900,6 +906,28 @@ class Solver {
                           std::to_string(int(TimeStepReport::warn_steps_per_contact)) + " steps per contact");
       if (settings_.echo_warnings) std::cerr << "burden: warning: " << warnings_.back() << '\n';
     }
+  }
+
+  /// A warning for each pair of materials that can meet (particles' with each other and with the
+  /// walls') and took the mean of two differing values for want of an override
+  /// (MaterialTable::mixed_by_mean): a sphere's restitution set alone is otherwise averaged with
+  /// the wall's unannounced.
+  void warn_mixing() {
+    const std::size_t nm = materials_.size();
+    std::vector<char> particles(nm, 0), walls(nm, 0);
+    for (std::size_t i = 0; i < p_.size(); ++i) particles[p_.material[i]] = 1;
+    if (scene_rmax_.size() == nm)  // parallel/: the other ranks' particles
+      for (std::size_t a = 0; a < nm; ++a) particles[a] = particles[a] || scene_rmax_[a] > 0.0;
+    for (std::size_t k = 0; k < walls_.count(); ++k) walls[walls_.material(k)] = 1;
+    for (std::size_t a = 0; a < nm; ++a)
+      for (std::size_t b = a + 1; b < nm; ++b) {
+        if (!((particles[a] && (particles[b] || walls[b])) || (particles[b] && walls[a]))) continue;
+        const std::string mixed = materials_.mixed_by_mean(a, b);
+        if (mixed.empty()) continue;
+        warnings_.push_back("materials '" + materials_[a].name + "' and '" + materials_[b].name + "' meet with " +
+                            mixed + " (MaterialTable::set_pair gives a pair its own values)");
+        if (settings_.echo_warnings) std::cerr << "burden: warning: " << warnings_.back() << '\n';
+      }
   }
 
   /// A particle added mid-run whose material and size lie outside those prepare() analysed (a

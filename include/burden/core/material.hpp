@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <utility>
 #include <string>
 #include <vector>
@@ -20,8 +21,12 @@ namespace burden {
 struct Material {
   std::string name = "material";
   double density = 2500.0;            ///< kg/m^3
-  double youngs_modulus = 1.0e7;      ///< Pa
-  double poisson_ratio = 0.3;         ///< -, in (-1, 0.5)
+  double youngs_modulus = 1.0e7;      ///< Pa (not read for a rigid material)
+  double poisson_ratio = 0.3;         ///< -, in (-1, 0.5) (not read for a rigid material)
+  /// An infinitely stiff surface: a contact's compliance is then the other body's alone (its
+  /// E*, G* and Poisson ratio; the contact point on this surface). Walls only: a particle of a
+  /// rigid material is refused (its Rayleigh time would be zero).
+  bool rigid = false;
   double friction = 0.3;              ///< sliding friction coefficient mu_s, -
   double rolling_friction = 0.0;      ///< rolling friction mu_r, m (a lever arm)
   double restitution = 0.8;           ///< normal coefficient of restitution e, in (0, 1]
@@ -68,20 +73,31 @@ struct PairOverride {
   std::optional<double> friction, rolling_friction, restitution, cohesion_energy_density;
 };
 
-/// Mixing rules: moduli combine as springs in series (Hertz theory); friction, rolling friction,
-/// restitution and cohesion default to the arithmetic mean, unless a pair override is set.
+/// A surface's normal compliance (1 - nu^2)/E and shear compliance 2(2 - nu)(1 + nu)/E, 1/Pa:
+/// zero for a rigid one.
+inline double normal_compliance(const Material& m) noexcept {
+  return m.rigid ? 0.0 : (1 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus;
+}
+inline double shear_compliance(const Material& m) noexcept {
+  return m.rigid ? 0.0 : 2 * (2 - m.poisson_ratio) * (1 + m.poisson_ratio) / m.youngs_modulus;
+}
+
+/// Mixing rules, parameter by parameter (docs/model.md, "Materials and mixing"):
+/// - E* and G*: the two surfaces' compliances in series (Hertz and Mindlin theory); a rigid
+///   surface adds none. Two rigid surfaces give infinite moduli, which no contact reads: only
+///   walls may be rigid (the solver refuses a rigid particle), and walls never meet.
+/// - the Poisson ratio (the thesis's dt_max, the tangential spring's ratio): the mean, or the
+///   compliant body's where the other is rigid;
+/// - the contact point's share of the overlap: each surface's normal compliance over the sum;
+/// - friction, rolling friction, restitution, cohesion: the arithmetic mean, unless a pair
+///   override (MaterialTable::set_pair) gives the pair's own, as measured pair data should.
 inline MaterialPair mix(const Material& a, const Material& b, const PairOverride& o = {}) {
   MaterialPair p;
-  p.E_star = 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
-                    (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
-  p.G_star = 1.0 / (2 * (2 - a.poisson_ratio) * (1 + a.poisson_ratio) / a.youngs_modulus +
-                    2 * (2 - b.poisson_ratio) * (1 + b.poisson_ratio) / b.youngs_modulus);
-  p.poisson = 0.5 * (a.poisson_ratio + b.poisson_ratio);
-  {
-    const double ca = (1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus;
-    const double cb = (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus;
-    p.share = ca == cb ? 0.5 : ca / (ca + cb);  // exactly 1/2 for like materials
-  }
+  const double ca = normal_compliance(a), cb = normal_compliance(b);
+  p.E_star = 1.0 / (ca + cb);
+  p.G_star = 1.0 / (shear_compliance(a) + shear_compliance(b));
+  p.poisson = a.rigid == b.rigid ? 0.5 * (a.poisson_ratio + b.poisson_ratio) : (a.rigid ? b : a).poisson_ratio;
+  p.share = ca == cb ? 0.5 : ca / (ca + cb);  // exactly 1/2 for like materials, 1 against a rigid b
   p.friction = o.friction.value_or(0.5 * (a.friction + b.friction));
   p.rolling = o.rolling_friction.value_or(0.5 * (a.rolling_friction + b.rolling_friction));
   p.restitution = o.restitution.value_or(0.5 * (a.restitution + b.restitution));
@@ -108,6 +124,31 @@ class MaterialTable {
   MaterialPair pair(std::size_t a, std::size_t b) const {
     auto it = overrides_.find(key(a, b));
     return mix(materials_[a], materials_[b], it == overrides_.end() ? PairOverride{} : it->second);
+  }
+  /// What the pair (a, b) took as the mean of two differing values for want of an override,
+  /// as text ("friction 0.4, the mean of 0.3 and 0.5; ..."); empty when nothing was. The solver
+  /// warns with it for every pair that can meet (a mean is a convention, not a measurement).
+  std::string mixed_by_mean(std::size_t a, std::size_t b) const {
+    const auto it = overrides_.find(key(a, b));
+    const PairOverride o = it == overrides_.end() ? PairOverride{} : it->second;
+    const Material &ma = materials_[a], &mb = materials_[b];
+    std::string s;
+    auto format_value = [](double v) {
+      std::ostringstream t;
+      t << v;
+      return t.str();
+    };
+    auto note = [&s, &format_value](const char* what, const std::optional<double>& set, double x, double y) {
+      if (set || x == y) return;
+      if (!s.empty()) s += "; ";
+      s += what;
+      s += ' ' + format_value(0.5 * (x + y)) + ", the mean of " + format_value(x) + " and " + format_value(y);
+    };
+    note("friction", o.friction, ma.friction, mb.friction);
+    note("rolling friction", o.rolling_friction, ma.rolling_friction, mb.rolling_friction);
+    note("restitution", o.restitution, ma.restitution, mb.restitution);
+    note("cohesion energy density", o.cohesion_energy_density, ma.cohesion_energy_density, mb.cohesion_energy_density);
+    return s;
   }
   const Material& operator[](std::size_t k) const { return materials_[k]; }
   std::size_t size() const noexcept { return materials_.size(); }

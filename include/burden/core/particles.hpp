@@ -123,7 +123,13 @@ class Particles<type_list<Extra...>> {
   /// records them: its particle section must be read into a store with the same arrays).
   static std::string field_names() {
     std::string s;
-    ((s += (s.empty() ? "" : ",") + std::string(Extra::name) + ":" + std::to_string(sizeof(typename Extra::value_type))), ...);
+    [[maybe_unused]] auto add = [&s](std::string_view name, std::size_t bytes) {  // appends only: g++ 12 warns falsely (-Wrestrict) on "," + string
+      if (!s.empty()) s += ',';
+      s += name;
+      s += ':';
+      s += std::to_string(bytes);
+    };
+    (add(Extra::name, sizeof(typename Extra::value_type)), ...);
     return s;
   }
 
