@@ -277,6 +277,8 @@ class Solver {
     check_initial_overlaps();
     kick_.assign(p_.size(), Vec3{});  // the velocities are the step's end already
     compute_forces();
+    static_assert(stage::all_stages<stages_type, StageHost>,
+                  "each of Model::stages needs bool due(const Host&) const and void run(Host&) (stage/stage.hpp)");
     StageHost host(*this);
     stage::for_each(stages_, [&](auto& s) { stage::prepare(s, host); });
     prepared_ = true;

@@ -236,17 +236,26 @@ inline int text_width(std::string_view s, int scale = 1) noexcept {
 
 /// Draw text with its top-left corner at (x, y); each font pixel becomes a scale x scale block.
 /// Characters outside ASCII 32..126 are drawn as '?'.
+namespace detail {
+/// fn(col, row) for each set pixel of character ch's 5 x 7 glyph ('?' outside ASCII 32..126).
+template <class Fn>
+void for_each_glyph_pixel(char ch, Fn&& fn) {
+  int code = static_cast<unsigned char>(ch);
+  if (code < 32 || code > 126) code = '?';
+  const std::size_t g = static_cast<std::size_t>(code - 32) * 5;
+  for (int col = 0; col < 5; ++col) {
+    const std::uint8_t bits = font5x7[g + static_cast<std::size_t>(col)];
+    for (int row = 0; row < 8; ++row)
+      if (bits & (1u << row)) fn(col, row);
+  }
+}
+}  // namespace detail
+
 inline void draw_text(Image& img, int x, int y, std::string_view s, Rgb c, int scale = 1) {
   for (char ch : s) {
-    int code = static_cast<unsigned char>(ch);
-    if (code < 32 || code > 126) code = '?';
-    const std::size_t g = static_cast<std::size_t>(code - 32) * 5;
-    for (int col = 0; col < 5; ++col) {
-      const std::uint8_t bits = detail::font5x7[g + static_cast<std::size_t>(col)];
-      for (int row = 0; row < 8; ++row)
-        if (bits & (1u << row))
-          fill_rect(img, x + col * scale, y + row * scale, x + (col + 1) * scale, y + (row + 1) * scale, c);
-    }
+    detail::for_each_glyph_pixel(ch, [&](int col, int row) {
+      fill_rect(img, x + col * scale, y + row * scale, x + (col + 1) * scale, y + (row + 1) * scale, c);
+    });
     x += glyph_advance(scale);
   }
 }
@@ -268,18 +277,11 @@ inline void draw_text_vertical(Image& img, int x, int y, std::string_view s, Rgb
   int base = y + w / 2;  // text starts at the bottom
   const int left = x - h / 2;
   for (char ch : s) {
-    int code = static_cast<unsigned char>(ch);
-    if (code < 32 || code > 126) code = '?';
-    const std::size_t g = static_cast<std::size_t>(code - 32) * 5;
-    for (int col = 0; col < 5; ++col) {
-      const std::uint8_t bits = detail::font5x7[g + static_cast<std::size_t>(col)];
-      for (int row = 0; row < 8; ++row)
-        if (bits & (1u << row)) {
-          // (col, row) -> image (row, -col): glyph top faces left.
-          const int px = left + row * scale, py = base - (col + 1) * scale;
-          fill_rect(img, px, py, px + scale, py + scale, c);
-        }
-    }
+    detail::for_each_glyph_pixel(ch, [&](int col, int row) {
+      // (col, row) -> image (row, -col): glyph top faces left.
+      const int px = left + row * scale, py = base - (col + 1) * scale;
+      fill_rect(img, px, py, px + scale, py + scale, c);
+    });
     base -= glyph_advance(scale);
   }
 }

@@ -46,6 +46,12 @@ concept Stage = requires(S& s, const S& cs, Host& h, const Host& ch) {
   s.run(h);
 };
 
+/// Whether every type of a type_list is a stage for Host.
+template <class List, class Host>
+inline constexpr bool all_stages = false;
+template <class... S, class Host>
+inline constexpr bool all_stages<type_list<S...>, Host> = (Stage<S, Host> && ...);
+
 /// A stage's part of the last good state: its keep() type, or nothing.
 template <class S>
 struct kept_of {
