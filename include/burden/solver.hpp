@@ -914,12 +914,12 @@ class Solver {
   /// walls') and took the mean of two differing values for want of an override
   /// (MaterialTable::mixed_by_mean): a sphere's restitution set alone is otherwise averaged with
   /// the wall's unannounced.
+  /// Called after analyse_time_step(), whose per-material counts (the other ranks' included) say
+  /// which materials the particles have.
   void warn_mixing() {
     const std::size_t nm = materials_.size();
     std::vector<char> particles(nm, 0), walls(nm, 0);
-    for (std::size_t i = 0; i < p_.size(); ++i) particles[p_.material[i]] = 1;
-    if (scene_rmax_.size() == nm)  // parallel/: the other ranks' particles
-      for (std::size_t a = 0; a < nm; ++a) particles[a] = particles[a] || scene_rmax_[a] > 0.0;
+    for (std::size_t a = 0; a < nm && a < dt_count_.size(); ++a) particles[a] = dt_count_[a] > 0;
     for (std::size_t k = 0; k < walls_.count(); ++k) walls[walls_.material(k)] = 1;
     for (std::size_t a = 0; a < nm; ++a)
       for (std::size_t b = a + 1; b < nm; ++b) {

@@ -87,8 +87,13 @@ struct Conversion {
   void run(Host& h) {
     validate(h.materials().size());  // the parameters may have changed since prepare (Solver::stage)
     auto& p = h.particles();
-    std::vector<char> converts(h.materials().size(), materials.empty() ? 1 : 0);
-    for (std::uint32_t m : materials) converts[m] = 1;
+    // which materials convert: rebuilt only when the list or the table's size changed
+    if (converts_of_ != materials || converts_.size() != h.materials().size()) {
+      converts_.assign(h.materials().size(), materials.empty() ? 1 : 0);
+      for (std::uint32_t m : materials) converts_[m] = 1;
+      converts_of_ = materials;
+    }
+    const std::vector<char>& converts = converts_;
     auto& X = p.template get<field::Conversion>();
     const double t = h.settings().dt * interval;
     const std::size_t n = h.owned_count();
@@ -100,6 +105,10 @@ struct Conversion {
       X[i] = advance(X[i], rate(T), t);
     }
   }
+
+ private:
+  std::vector<char> converts_;               ///< per material, whether it converts (scratch)
+  std::vector<std::uint32_t> converts_of_;   ///< the `materials` that converts_ was built from
 };
 
 }  // namespace burden::stage
