@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
     for (const auto& c : cases) s << case_summary(c);
     s << "  total run time " << io::format_number(wall_s, 4) << " s, " << io::format_number(psteps / wall_s, 3)
       << " particle-steps/s (the cases; pours, settling and output included in the time) on "
-      << (central ? base_c->solver().threads() : base_u->solver().threads()) << " thread(s)\n"
+      << (central ? base_c->solver().threads() : base_u->solver().threads()) << " thread(s), SIMD lanes of "
+      << lanes::describe() << "\n"
       << "  output: " << o.out
       << "/ (bed_temperature.png, temperature_regions.png, porosity_<rate>.png, her_shares_<rate>.png, "
          "temperature_end.png, burden_end.png, settled_*.png, curves.csv, summary.csv, summary.txt; per case: "

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cases) s << case_summary(c);
     s << "  total run time " << io::format_number(wall_s, 4) << " s, " << io::format_number(psteps / wall_s, 3)
       << " particle-steps/s (the cases; pour, settle and output included in the time) on " << base.solver().threads()
-      << " thread(s)\n"
+      << " thread(s), SIMD lanes of " << lanes::describe() << "\n"
       << "  output: " << o.out
       << "/ (bed_temperature.png, curves.csv, porosity.png, temperature_end.png, her_shares.png, settled.png, "
          "summary.csv, summary.txt; per rate: particles.pvd, gas.pvd, walls.vtp, temperature_*.png, history.csv, "

@@ -401,7 +401,7 @@ int run(const Options& o) {
             << solver.step_count() << " steps, simulated " << solver.time() << " s\n"
             << "  run time " << wall_s << " s, "
             << static_cast<double>(solver.step_count() - first_step) * static_cast<double>(solver.size()) / wall_s
-            << " particle-steps/s on " << solver.threads() << " thread(s)\n"
+            << " particle-steps/s on " << solver.threads() << " thread(s), SIMD lanes of " << lanes::describe() << "\n"
             << "  time step: " << solver.time_step_report().str() << "\n"
             << "  settled solid fraction " << phi << " (sampled in the bed's core, d/20 lattice: +-0.003)\n"
             << "  discharge: set " << o.rate << " kg/s"

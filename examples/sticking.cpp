@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
     cases.insert(cases.end(), bonded.begin(), bonded.end());
     write_summary_csv(out + "summary.csv", cases);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    s << "  total run time " << io::format_number(wall_s, 4) << " s on " << base.solver().threads() << " thread(s)\n"
+    s << "  total run time " << io::format_number(wall_s, 4) << " s on " << base.solver().threads() << " thread(s), SIMD lanes of " << lanes::describe() << "\n"
       << "  output: " << o.out
       << "/ (sticking.png, sticking_flow.png, summary.csv, summary.txt; per case: sticking.csv, "
          "sticking_profile.csv, flow_zones.csv, discharged_particles.csv, history.csv, particles.pvd, gas.pvd)\n";

@@ -79,6 +79,11 @@ struct Settings {
   /// differs (docs/performance.md: a dilute chute 1.2-1.7 times faster compacted, a settled bed
   /// 10-25 % slower). 0: never compact; above 1: always.
   double compact_below = 0.6;
+  /// With particles of several materials, the force pass compacts whatever compact_below says and
+  /// groups each chunk's touching pairs by material pair, so that a batch of lanes runs the law
+  /// once rather than once per material pair among its lanes (docs/performance.md: the two-material
+  /// ch. 5 slot 1.17 times faster). The same forces to the bit; false: as compact_below alone says.
+  bool group_materials = true;
   heat::Settings heat;              ///< read only by a model with heat transfer
   /// The contact kinematics of builds before 2026-12-25 (dde0cf1): lever arms R - d/2 whatever
   /// the stiffnesses, the normal damping at the half-step velocity, no onset factor (first order
@@ -445,6 +450,7 @@ class Solver {
                  static_cast<std::size_t>(-1), threads_used());
     stats_ = stats;
     dirty_ = false;
+    particle_types_ = 0;
   }
   /// Restarts of a decomposed run (DomainSolver::load): this rank's solver continues `whole`'s run
   /// (a serial solver that read the checkpoint of the whole domain) under the rank's `settings`:
@@ -1000,6 +1006,7 @@ class Solver {
     lists_.build(settings_.box, walls_, p_.x, p_.radius, p_.inv_mass, p_.id, grid_, skin_, owned_count(),
                  threaded() ? threads_used() : 1);
     dirty_ = false;
+    particle_types_ = 0;
   }
 
   /// What the contact state needs of one particle (R = double), or of one particle per lane.
@@ -1144,11 +1151,35 @@ class Solver {
   };
 
   /// Pass 1a for the listed pairs k0 .. k1 (one chunk): the touching ones' list positions to sel,
-  /// in list order; at_pair of each pair: base + its rank among them, or the zero block. A pair
-  /// that is apart starts afresh (its history cleared). Returns how many touch.
+  /// in list order, or (`by_type`) grouped by material pair and in list order within each, so
+  /// that a batch of lanes runs one law evaluation instead of one per material pair among its
+  /// lanes; at_pair of each pair: base + its place among them, or the zero block. A pair that is
+  /// apart starts afresh (its history cleared). Returns how many touch.
   template <class R>
-  BURDEN_INLINE std::size_t touching(std::size_t k0, std::size_t k1, std::size_t base, std::uint32_t* sel) noexcept {
+  BURDEN_INLINE std::size_t touching(std::size_t k0, std::size_t k1, std::size_t base, std::uint32_t* sel,
+                                     bool by_type) noexcept {
     constexpr std::size_t W = lanes::width<R>;
+    if constexpr (W > 1)
+      if (by_type) {
+        std::uint32_t listed[2048];  // a chunk's pairs (force_passes: 2048 / W batches of W)
+        const std::size_t n = touching<R>(k0, k1, base, listed, false);
+        const std::size_t nm = materials_.size();
+        std::uint16_t type[2048];
+        std::array<std::uint32_t, max_sorted_types + 1> start{};
+        for (std::size_t s = 0; s < n; ++s) {
+          const std::uint32_t kk = listed[s];
+          type[s] = static_cast<std::uint16_t>(p_.material[lists_.owner[kk]] * nm + p_.material[lists_.partner[kk]]);
+          ++start[type[s] + 1u];
+        }
+        for (std::size_t q = 1; q <= nm * nm; ++q) start[q] += start[q - 1];
+        std::uint32_t* at = pair_out_.at_pair.data();
+        for (std::size_t s = 0; s < n; ++s) {
+          const std::uint32_t pos = start[type[s]]++;
+          sel[pos] = listed[s];
+          at[listed[s]] = static_cast<std::uint32_t>(base + pos);
+        }
+        return n;
+      }
     const NearestImage image(settings_.box);
     std::uint32_t* at = pair_out_.at_pair.data();
     const std::uint32_t zero = pair_out_.zero;
@@ -1307,6 +1338,8 @@ class Solver {
     const std::size_t np = lists_.pair_count(), nb = (np + W - 1) / W, n = p_.size();
     const std::size_t listed = std::min(n, lists_.offset.empty() ? 0 : lists_.offset.size() - 1);
     const auto& off = lists_.offset;
+    static_assert(chunk * W == 2048, "touching(): its scratch holds one chunk");
+    const bool by_type = grouped_materials();
     auto range = [&](int t, int nt, std::size_t& b0, std::size_t& b1, std::size_t& j0, std::size_t& j1) {
       b0 = nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
       b1 = nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
@@ -1337,7 +1370,7 @@ class Solver {
         if (b < bend) {
           const std::size_t ka = std::min(b * W, np), kb = std::min(bend * W, np);
           if constexpr (Compact) {
-            const std::size_t nsel = touching<R>(ka, kb, ka, sel);
+            const std::size_t nsel = touching<R>(ka, kb, ka, sel, by_type);
             for (std::size_t s = 0; s < nsel; s += W) pair_batch<R, false>(sel + s, std::min(W, nsel - s), ka + s, st);
           } else {
             for (std::size_t k = ka; k < kb; k += W) pair_batch<R, true>(nullptr, std::min(W, kb - k), k, st);
@@ -1439,8 +1472,28 @@ class Solver {
       kick_[i] = !predict || p_.inv_mass[i] == 0.0 ? Vec3{} : h * (p_.inv_mass[i] * total_force(i) + settings_.gravity);
   }
 
+  /// Material pairs whose batches the force pass groups (at most 16 materials: the walls' too).
+  static constexpr std::size_t max_sorted_types = 256;
+  /// Distinct materials among the particles (1 or 2: "more than one"), counted once per list build.
+  std::size_t particle_types() noexcept {
+    if (particle_types_ == 0) {
+      particle_types_ = 1;
+      for (std::size_t i = 1; i < p_.size() && particle_types_ == 1; ++i)
+        if (p_.material[i] != p_.material[0]) particle_types_ = 2;
+    }
+    return particle_types_;
+  }
+
+  bool grouped_materials() noexcept {
+    return settings_.group_materials && materials_.size() * materials_.size() <= max_sorted_types && particle_types() > 1;
+  }
+
   void compute_forces() {
-    const bool compact = static_cast<double>(stats_.contacts) < settings_.compact_below * static_cast<double>(lists_.pair_count());
+    // Compact where most listed pairs are apart, and wherever the particles are of several
+    // materials: in place, a batch spanning k material pairs runs the law k times (2 to 4 times
+    // on the two-material slot of ch. 5); grouped, once.
+    const bool compact = static_cast<double>(stats_.contacts) < settings_.compact_below * static_cast<double>(lists_.pair_count()) ||
+                         (lane_law && settings_.simd && grouped_materials());
     stats_ = {};
     pair_out_.resize(lists_.pair_count());
     const bool par = threaded();
@@ -1517,6 +1570,7 @@ class Solver {
   std::uint64_t step_ = 0;
   std::uint64_t next_id_ = 0;
   unsigned builds_since_sort_ = 0;
+  std::size_t particle_types_ = 0;  ///< particle_types(); 0: to count (after a list build)
   bool prepared_ = false;
   bool dirty_ = true;
 };

@@ -270,7 +270,8 @@ namespace {
 /// A dense, sheared, polydisperse cluster of 14^3 spheres in a periodic box (as the momentum
 /// test's), with `materials` materials assigned at random so that batches mix material pairs.
 template <class Law>
-Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials, double compact_below = 0.6) {
+Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials, double compact_below = 0.6,
+                                          bool group_materials = true) {
   MaterialTable mt;
   for (int k = 0; k < materials; ++k) {
     Material mat = burden_test::material(1e7 * (1 + k), 2500, 0.5 + 0.1 * k, 0.5);
@@ -282,6 +283,7 @@ Solver<burden_test::ModelOf<Law>> cluster(int threads, bool simd, int materials,
   Settings s = burden_test::cluster_settings(n, threads);
   s.simd = simd;
   s.compact_below = compact_below;
+  s.group_materials = group_materials;
   Solver<burden_test::ModelOf<Law>> sol(mt, Walls{}, s);
   Random rng(11);
   for (int i = 0; i < n; ++i)
@@ -373,20 +375,24 @@ void check_compaction(const char* law) {
   for (const bool simd : {true, false})
     for (const int materials : {1, 3})
       for (const int threads : {1, 2}) {
-        auto in_place = cluster<Law>(threads, simd, materials, 0.0);  // never compacts
-        auto packed = cluster<Law>(threads, simd, materials, 2.0);    // always
+        auto in_place = cluster<Law>(threads, simd, materials, 0.0, false);  // never compacts
+        auto packed = cluster<Law>(threads, simd, materials, 2.0, false);    // always, in list order
+        auto grouped = cluster<Law>(threads, simd, materials, 0.0);          // by material pair (3 materials)
         std::size_t apart = 0, listed = 0;
-        bool same = true;
-        for (int step = 0; step < 150 && same; ++step) {
+        bool same = true, same_grouped = true;
+        for (int step = 0; step < 150 && same && same_grouped; ++step) {
           in_place.step();
           packed.step();
+          grouped.step();
           same = same_state(in_place, packed);
+          same_grouped = same_state(in_place, grouped);
           listed += packed.neighbors().pair_count();
           apart += packed.neighbors().pair_count() - packed.contact_stats().contacts;
         }
         INFO(law << ", " << (simd ? "lanes" : "one pair at a time") << ", " << materials << " materials, "
                  << in_place.threads() << " threads: " << apart << " of " << listed << " listed pairs apart");
         CHECK(same);
+        CHECK(same_grouped);
         CHECK(apart > listed / 20);  // half the in-place batches hold a pair that is apart
       }
 }

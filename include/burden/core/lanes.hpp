@@ -13,6 +13,7 @@
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <string>
 #include <type_traits>
 
 #include "vec3.hpp"
@@ -149,6 +150,30 @@ BURDEN_INLINE void store(const R& a, double* p) noexcept {
 #if BURDEN_SIMD
   else a.copy_to(p, stdx::element_aligned);
 #endif
+}
+
+/// Doubles per lane vector this CPU runs, read at run time (x86: 8 with AVX-512F, 4 with AVX, else
+/// 2; elsewhere what the build compiled). Beside width<Lane>, what the build compiled, it says
+/// whether a build for this CPU (-march=native) would give the contact pass wider lanes.
+inline std::size_t cpu_width() noexcept {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  if (__builtin_cpu_supports("avx512f")) return 8;
+  if (__builtin_cpu_supports("avx")) return 4;
+  return 2;
+#else
+  return width<Lane>;
+#endif
+}
+
+/// The lanes in words, for a run's summary: "8 doubles", or "2 doubles (this CPU runs 8: a
+/// -march=native build, cmake --preset native, is faster)".
+inline std::string describe() {
+  const std::size_t w = width<Lane>, c = cpu_width();
+  std::string s = std::to_string(w) + (w == 1 ? " double" : " doubles");
+  if (c > w)
+    s += " (this CPU runs " + std::to_string(c) +
+         ": a build for it, -march=native or cmake --preset native, runs the contact pass wider and faster)";
+  return s;
 }
 
 }  // namespace burden::lanes
