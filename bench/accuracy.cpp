@@ -870,7 +870,7 @@ std::vector<Row> slot_case(const Options& o) {
   }
   // each sweep against its own finest point, the other two settings at the thesis's defaults
   {
-    const std::vector<double> f = o.quick ? std::vector<double>{0.5, 2} : std::vector<double>{0.25, 0.5, 1, 2, 4};
+    const std::vector<double> f = o.quick ? std::vector<double>{0.5, 2} : std::vector<double>{0.25, 0.5, 1, 2, 4, 6, 8};
     const SlotResult ref = run_slot(sp, bed, f[0] * base_dt, base_c, base_th);
     report(ref, ref, "dt_fraction", f[0] * base_dt / tR, words("dt x", f[0]), true);
     for (std::size_t k = 1; k < f.size(); ++k)
@@ -878,14 +878,14 @@ std::vector<Row> slot_case(const Options& o) {
              words("dt x", f[k]), false);
   }
   {
-    const std::vector<int> c = o.quick ? std::vector<int>{10, 100} : std::vector<int>{5, 10, 25, 50, 100, 200};
+    const std::vector<int> c = o.quick ? std::vector<int>{10, 100} : std::vector<int>{5, 10, 25, 50, 100, 200, 400, 800};
     const SlotResult ref = run_slot(sp, bed, base_dt, c[0], base_th);
     report(ref, ref, "coupling_interval", c[0], words("coupling", c[0]), true);
     for (std::size_t k = 1; k < c.size(); ++k)
       report(run_slot(sp, bed, base_dt, c[k], base_th), ref, "coupling_interval", c[k], words("coupling", c[k]), false);
   }
   {
-    const std::vector<int> t = o.quick ? std::vector<int>{5, 50} : std::vector<int>{1, 10, 25, 50, 100};
+    const std::vector<int> t = o.quick ? std::vector<int>{5, 50} : std::vector<int>{1, 10, 25, 50, 100, 200, 400};
     const SlotResult ref = run_slot(sp, bed, base_dt, base_c, t[0]);
     report(ref, ref, "thermal_interval", t[0], words("thermal", t[0]), true);
     for (std::size_t k = 1; k < t.size(); ++k)

@@ -183,11 +183,19 @@ void check_summary(const fs::path& dir, const std::string& file, bool energy) {
     }
     const double set = rate * time;
     const bool within_2 = std::abs(mass - set) <= 0.02 * set;
-    const bool quantised = mass <= set * (1 + 1e-12) + 1e-12 && mass > set - 2 * mmax - 1e-12;
-    char b[256];
+    // The screws take whole spheres, never ahead of the set rate. A replay (--method recurrence,
+    // its case folder holds replay.csv) discharges at the rate its recording measured, whose own
+    // whole-sphere quantisation it carries on over the replay: above the set rate too.
+    const bool replayed = std::filesystem::exists(dir / name / "replay.csv");
+    const bool quantised = (replayed ? mass < set + 2 * mmax + 1e-12 : mass <= set * (1 + 1e-12) + 1e-12) &&
+                           mass > set - 2 * mmax - 1e-12;
+    char b[320];
     std::snprintf(b, sizeof b, "discharged %.4f kg against %.4f kg set (%.3g kg/s x %.4g s): %+.2f %%, %s", mass, set,
                   rate, time, set > 0 ? 100 * (mass - set) / set : 0.0,
-                  within_2 ? "within 2 %" : quantised ? "within the whole-sphere quantisation (2 spheres)" : "off");
+                  within_2    ? "within 2 %"
+                  : quantised ? (replayed ? "within the recording's whole-sphere quantisation (2 spheres, a replay)"
+                                          : "within the whole-sphere quantisation (2 spheres)")
+                              : "off");
     report(set > 0 && (within_2 || quantised), file + " '" + name + "': " + b);
     report(n0 == n1 && n0 > 0, file + " '" + name + "': particles " + std::to_string(std::llround(n0)) + " -> " +
                                    std::to_string(std::llround(n1)));
