@@ -1300,6 +1300,14 @@ CaseResult run_case(StudyT& study, Run& run, CaseResult c, bool resume = false) 
   stays.flush();
   std::cout << "case " << c.label << ": " << particle_histories(dir, o, c.label) << "\n";
   std::cout << "case " << c.label << ": " << write_flow_zones(dir, field, c.rate, p, g) << "\n";
+  {  // where the thermal updates' time went (docs/performance.md), since the start of the process
+    const auto& th = solver.thermal();
+    const auto& pr = th.profile();
+    std::cout << "case " << c.label << ": thermal engine: " << th.updates() << " updates, near list built "
+              << th.near_builds() << " times and patched " << th.near_patches() << " times; " << io::format_number(pr.total(), 4) << " s (near-list builds "
+              << io::format_number(pr.near_build, 3) << ", near pass " << io::format_number(pr.near, 3) << ", contact pass "
+              << io::format_number(pr.contact, 3) << ", solve " << io::format_number(pr.solve, 3) << ")\n";
+  }
   if constexpr (bonds) std::cout << "case " << c.label << ": " << write_sticking_profile(dir, solver, g) << "\n";
   c.t_end = solver.time();
   c.particles_end = p.size();

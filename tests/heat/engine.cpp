@@ -53,7 +53,7 @@ struct Hot {
 /// 6 layers of 6 x 6 spheres of 4-5 mm falling onto a floor held at 600 K (x-z periodic), 1200 K
 /// at the bottom to 400 K at the top: every mechanism moves heat, contacts begin and end.
 template <class Model>
-Solver<Model> falling_bed(int threads = 1, int layers = 6, int side = 6) {
+Solver<Model> falling_bed(int threads = 1, int layers = 6, int side = 6, bool patch_near_list = true) {
   Material m;
   m.youngs_modulus = 1e6;
   m.friction = 0.4;
@@ -72,6 +72,7 @@ Solver<Model> falling_bed(int threads = 1, int layers = 6, int side = 6) {
   s.dt = 4e-5;
   s.heat.interval = 5;
   s.heat.wall_temperature = {600.0};
+  s.heat.patch_near_list = patch_near_list;
   s.threads = threads;
   Solver<Model> sv(mt, walls, s);
   Random rng(7);
@@ -218,6 +219,40 @@ TEST_CASE("heat engine: the near list's build moment changes no digit; energy is
   for (double net : {r.net_of<heat::StaticConduction>(), r.net_of<heat::CollisionalConduction>(),
                      r.net_of<heat::ParticleFluidParticle>()})
     CHECK(std::abs(net) < 1e-9 * r.total());
+}
+
+TEST_CASE("heat engine: the near list patched (sorting, spheres removed and added, a few moved) gives the rebuilt "
+          "list's temperatures to the bit", "[heat][engine]") {
+  // rebuilt: whenever the slots changed or any sphere moved half the skin, as before the patch
+  Solver<Hot> a = falling_bed<Hot>(), rebuilt = falling_bed<Hot>(1, 6, 6, false);
+  for (int k = 0; k < 300; ++k) {
+    a.run(5);
+    rebuilt.run(5);
+    if (k % 40 == 20) {  // as a screw and a charger do: the lowest sphere out, a fresh one on top
+      for (Solver<Hot>* s : {&a, &rebuilt}) {
+        const auto& x = s->particles().x;
+        const std::size_t low = static_cast<std::size_t>(
+            std::min_element(x.begin(), x.end(), [](const Vec3& u, const Vec3& v) { return u.y < v.y; }) - x.begin());
+        const std::uint64_t id = s->particles().id[low];
+        s->remove_if([&](std::size_t i) { return s->particles().id[i] == id; });
+        ParticleSpec sp{{0.02 + 0.001 * k / 40, 0.13, 0.03}, 0.0045, 0, {0, -0.5, 0}, {}};
+        sp.temperature = 300.0;
+        s->add_particle(sp);
+      }
+    }
+  }
+  INFO("patched: " << a.thermal().near_builds() << " builds, " << a.thermal().near_patches() << " patches; rebuilt: "
+                   << rebuilt.thermal().near_builds() << " builds");
+  REQUIRE(a.thermal().near_patches() > 10);
+  REQUIRE(rebuilt.thermal().near_patches() == 0);
+  REQUIRE(rebuilt.thermal().near_builds() > 2 * a.thermal().near_builds());
+  REQUIRE(a.size() == rebuilt.size());
+  const auto& Ta = a.particles().get<field::Temperature>();
+  const auto& Tr = rebuilt.particles().get<field::Temperature>();
+  for (std::size_t i = 0; i < Ta.size(); ++i) {
+    REQUIRE(a.particles().id[i] == rebuilt.particles().id[i]);
+    REQUIRE(Ta[i] == Tr[i]);
+  }
 }
 
 TEST_CASE("heat engine: the particles' energy changes by the booked radiation and wall heat only", "[heat][engine]") {

@@ -204,6 +204,8 @@ class Engine<Transfer<Ms...>> {
   int iterations() const noexcept { return iterations_; }
   /// Near-list builds so far, and the conducting pairs of the last update (diagnostics).
   std::uint64_t near_builds() const noexcept { return near_builds_; }
+  /// Near-list patches so far (refresh_near_list: a few particles searched again, not all).
+  std::uint64_t near_patches() const noexcept { return near_patches_; }
   std::size_t conducting_pairs() const noexcept { return gt_.size(); }
   /// The conducting pairs of the last update, for a program that sums them by region
   /// (recurrence/recorder.hpp): pair k joins the particles in slots pair_i(k) and pair_j(k) (as
@@ -687,33 +689,139 @@ class Engine<Transfer<Ms...>> {
     }
   }
 
-  /// The near list, rebuilt when the slots changed (sorting, adds, removals, a domain's ghosts)
-  /// or a particle moved half the skin since its own build, not at every build of the DEM's list:
-  /// a build is a cell search out to the reach plus the skin (4.2 radii with radiation), and on
-  /// the settled slot bed rebuilding with the DEM's list cost 60-120 ns per particle and update at
-  /// interval 10, against 3-5 now.
+  /// The near list, kept valid for every update: it lists every pair within the reach plus the
+  /// skin of each other's reference positions (where each particle was when its row was last
+  /// searched), so a pair within the reach now is listed while no particle has moved half the
+  /// skin from its reference. Rebuilt by a cell search of every particle when first needed, when
+  /// a domain's rows changed, or when many particles must be searched again; otherwise patched
+  /// (`heat::Settings::patch_near_list`): the pairs of particles that stayed are carried through
+  /// a sort's new slots, and only the particles added or moved half the skin are searched again
+  /// (a discharging bed's few falling spheres and fresh charge, where a rebuild at every update
+  /// cost a tenth of the ch. 5 thesis step). Each row is kept in ascending order, as a build
+  /// writes it, so the pairs within the reach come in the same order as after a rebuild and the
+  /// temperatures are the same to the bit (tested).
   template <class P, class Lists>
   void refresh_near_list(const P& p, const Box& box, const Lists&, double skin, double reach) {
     const std::size_t n = p.size();
-    const double near_skin = skin;
-    bool again = !near_.valid || near_rows_ != rows_ || near_ids_.size() != n || near_.list.build_positions().size() != n ||
-                 !std::equal(near_ids_.begin(), near_ids_.end(), p.id.begin());
-    if (!again) {
-      const NearestImage image(box);
-      const auto& xb = near_.list.build_positions();
-      double worst = 0.0;
-      for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, norm2(image(p.x[i] - xb[i])));
-      again = worst > 0.25 * near_skin * near_skin;
-    }
-    if (!again) return;
+    const double near_skin = skin, cell = std::max(reach + near_skin, 1e-12);
+    const NearestImage image(box);
     half_reach_.assign(n, 0.5 * reach);
+    bool full = !near_.valid || near_rows_ != rows_ || rows_ != n || near_.list.build_positions().size() != near_ids_.size() ||
+                near_.list.offset.size() != near_ids_.size() + 1;
+    if (!full) {
+      const auto& xb = near_.list.build_positions();
+      const std::size_t n_old = near_ids_.size();
+      constexpr std::uint32_t none = ~std::uint32_t{0};
+      // the old slot of each particle, by id (the slots are the same unless sorted, added or removed)
+      old_of_.assign(n, none);
+      if (n_old == n && std::equal(near_ids_.begin(), near_ids_.end(), p.id.begin())) {
+        for (std::size_t i = 0; i < n; ++i) old_of_[i] = static_cast<std::uint32_t>(i);
+      } else {
+        by_id_.resize(n_old);
+        for (std::size_t o = 0; o < n_old; ++o) by_id_[o] = {near_ids_[o], static_cast<std::uint32_t>(o)};
+        std::sort(by_id_.begin(), by_id_.end());
+        for (std::size_t i = 0; i < n; ++i) {
+          auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::pair{p.id[i], std::uint32_t{0}});
+          if (it != by_id_.end() && it->first == p.id[i]) old_of_[i] = it->second;
+        }
+      }
+      // who is searched again: the added, and those half the skin from their reference
+      x_ref_.resize(n);
+      moving_.assign(n, 0);
+      std::size_t movers = 0;
+      bool moved_slots = n != n_old;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t o = old_of_[i];
+        moved_slots = moved_slots || o != i;
+        if (o == none || norm2(image(p.x[i] - xb[o])) > 0.25 * near_skin * near_skin) {
+          x_ref_[i] = p.x[i];
+          moving_[i] = 1;
+          ++movers;
+        } else {
+          x_ref_[i] = xb[o];
+        }
+      }
+      if (movers == 0 && !moved_slots) return;  // valid as it is
+      full = !s_.patch_near_list || 8 * movers > n;
+      if (!full) {
+        patch_near_list(box, image, cell, near_skin, n_old, movers, moved_slots);
+        near_ids_.assign(p.id.begin(), p.id.end());
+        ++near_patches_;
+        return;
+      }
+    }
     ones_.assign(n, 1.0);  // frozen particles too: their near terms are kept
-    grid_.build(box, p.x, std::max(reach + near_skin, 1e-12));
+    grid_.build(box, p.x, cell);
     near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, near_skin, rows_, team(n));
     near_ids_.assign(p.id.begin(), p.id.end());
     near_rows_ = rows_;
     near_.valid = true;
     ++near_builds_;
+  }
+
+  /// refresh_near_list's patch: the old list's pairs of particles that stayed (their slots now
+  /// old_of_'s inverse), the moving_ particles' pairs found by a cell search over the reference
+  /// positions x_ref_, each row sorted where it changed.
+  void patch_near_list(const Box& box, const NearestImage& image, double cell, double near_skin, std::size_t n_old,
+                       std::size_t movers, bool moved_slots) {
+    const std::size_t n = old_of_.size();
+    constexpr std::uint32_t none = ~std::uint32_t{0};
+    const auto& ol = near_.list;
+    new_of_.assign(n_old, none);
+    for (std::size_t i = 0; i < n; ++i)
+      if (old_of_[i] != none && !moving_[i]) new_of_[old_of_[i]] = static_cast<std::uint32_t>(i);
+    // the movers' pairs: every particle within the cutoff of its reference position (two movers
+    // once, from the lower slot)
+    mover_pairs_.clear();
+    mover_pairs_.reserve(movers * 64);
+    grid_.build(box, x_ref_, cell);
+    for (std::size_t m = 0; m < n; ++m) {
+      if (!moving_[m]) continue;
+      const Vec3 xm = x_ref_[m];
+      const double rm = half_reach_[m] + near_skin;
+      grid_.for_each_near(grid_.coord(xm), [&](std::uint32_t j) {
+        if (j == m || (moving_[j] && j < m)) return;
+        const double cut = rm + half_reach_[j];
+        if (norm2(image(x_ref_[j] - xm)) < cut * cut)
+          mover_pairs_.push_back({static_cast<std::uint32_t>(std::min<std::size_t>(m, j)), static_cast<std::uint32_t>(std::max<std::size_t>(m, j))});
+      });
+    }
+    // rows: counted, then filled (kept pairs in the old rows' order, then the movers')
+    rows_new_.assign(n + 1, 0);
+    sorted_.assign(n, moved_slots ? 1 : 0);  // a sort's new slots put a row's partners out of order
+    for (std::size_t o = 0; o < n_old; ++o) {
+      const std::uint32_t a = new_of_[o];
+      if (a == none) continue;
+      for (std::uint32_t k = ol.offset[o]; k < ol.offset[o + 1]; ++k) {
+        const std::uint32_t b = new_of_[ol.partner[k]];
+        if (b != none) ++rows_new_[std::min(a, b) + 1];
+      }
+    }
+    for (const auto& [a, b] : mover_pairs_) {
+      ++rows_new_[a + 1];
+      sorted_[a] = 1;
+    }
+    for (std::size_t i = 0; i < n; ++i) rows_new_[i + 1] += rows_new_[i];
+    partners_new_.resize(rows_new_[n]);
+    fill_.assign(rows_new_.begin(), rows_new_.end() - 1);
+    for (std::size_t o = 0; o < n_old; ++o) {
+      const std::uint32_t a = new_of_[o];
+      if (a == none) continue;
+      for (std::uint32_t k = ol.offset[o]; k < ol.offset[o + 1]; ++k) {
+        const std::uint32_t b = new_of_[ol.partner[k]];
+        if (b == none) continue;
+        if (a < b) partners_new_[fill_[a]++] = b;
+        else {
+          partners_new_[fill_[b]++] = a;
+          sorted_[b] = 1;
+        }
+      }
+    }
+    for (const auto& [a, b] : mover_pairs_) partners_new_[fill_[a]++] = b;
+    for (std::size_t i = 0; i < n; ++i)
+      if (sorted_[i])
+        std::sort(partners_new_.begin() + rows_new_[i], partners_new_.begin() + rows_new_[i + 1]);
+    near_.list.assign(rows_new_, partners_new_, x_ref_);
   }
 
   /// The contact histories follow the DEM list's pairs: after each of its builds (or a load, or
@@ -988,6 +1096,13 @@ class Engine<Transfer<Ms...>> {
   std::vector<double> half_reach_, ones_;
   std::vector<std::uint64_t> near_ids_;  ///< the slots' ids at the near list's build
   std::size_t near_rows_ = 0;            ///< and the rows it kept (a domain's owned particles)
+  // a patch's scratch (refresh_near_list)
+  std::vector<std::uint32_t> old_of_, new_of_, rows_new_, partners_new_, fill_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_id_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> mover_pairs_;
+  std::vector<Vec3> x_ref_;
+  std::vector<char> moving_, sorted_;
+  std::uint64_t near_patches_ = 0;
   std::vector<Chunk> contact_chunks_, near_chunks_;
   std::vector<double> dist_;  ///< per near pair: its centre distance this update, inf beyond the reach
   // one update's terms: the conducting pairs (G per pair mechanism, and their sum), the

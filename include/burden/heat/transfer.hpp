@@ -43,6 +43,11 @@ struct Settings {
   /// Temperature of each wall (index as in Walls), K; a wall not listed or NaN is adiabatic.
   std::vector<double> wall_temperature;
   double tolerance = 1e-14;            ///< relative residual of the implicit update (energy is conserved to it)
+  /// When particles were sorted, added or removed, or a few moved half the skin, the near list
+  /// (PFP's and radiation's neighbours) is patched, only those few searched again, rather than
+  /// rebuilt by a cell search of every particle; the temperatures are the same to the bit
+  /// (heat/engine.hpp, refresh_near_list). false: rebuilt every time.
+  bool patch_near_list = true;
 
   void validate() const {
     require("heat.interval", interval, Range::closed(1, 1e9), "DEM steps");

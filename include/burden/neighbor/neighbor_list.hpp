@@ -167,6 +167,24 @@ class NeighborList {
     index_pairs();
   }
 
+  /// Installs rows found elsewhere, for a list without history (the heat engine's near list,
+  /// patched rather than rebuilt): `rows` offsets into `partners` (each row ascending, above its
+  /// own slot), valid for the positions `x`. Swaps the three in, so the caller's vectors come
+  /// back holding the old contents, to be reused.
+  void assign(std::vector<std::uint32_t>& rows, std::vector<std::uint32_t>& partners, std::vector<Vec3>& x)
+    requires(!has_history)
+  {
+    offset.swap(rows);
+    partner.swap(partners);
+    x_build_.swap(x);
+    wall_particle.clear();
+    wall_index.clear();
+    history.assign(partner.size());
+    wall_history.assign(0);
+    ++builds_;
+    index_pairs();
+  }
+
   /// Rebuilds owner and the transpose from offset and partner (a counting sort: O(n + pairs)).
   void index_pairs() {
     const std::size_t n = offset.empty() ? 0 : offset.size() - 1;
