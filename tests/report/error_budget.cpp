@@ -117,7 +117,7 @@ TEST_CASE("choose_settings: settings given by hand are kept, and reported when t
   CHECK(ch.thermal_interval == 7);
   CHECK(ch.coupling_interval % 7 == 0);
 
-  Budget all = hot_slot(1e-4);  // far below what these settings give: reported, not refused
+  Budget all = hot_slot(1e-3);  // above the floor, far below what these settings give: reported, not refused
   all.dt = 3e-4;
   all.coupling_interval = 200;
   all.thermal_interval = 100;
