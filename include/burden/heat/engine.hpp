@@ -705,16 +705,21 @@ class Engine<Transfer<Ms...>> {
     const std::size_t n = p.size();
     const double near_skin = skin, cell = std::max(reach + near_skin, 1e-12);
     const NearestImage image(box);
-    half_reach_.assign(n, 0.5 * reach);
     bool full = !near_.valid || near_rows_ != rows_ || rows_ != n || near_.list.build_positions().size() != near_ids_.size() ||
                 near_.list.offset.size() != near_ids_.size() + 1;
     if (!full) {
       const auto& xb = near_.list.build_positions();
       const std::size_t n_old = near_ids_.size();
       constexpr std::uint32_t none = ~std::uint32_t{0};
+      const bool same_slots = n_old == n && std::equal(near_ids_.begin(), near_ids_.end(), p.id.begin());
+      if (same_slots) {  // the common case, at most updates: nothing to do unless one moved half the skin
+        double worst = 0.0;
+        for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, norm2(image(p.x[i] - xb[i])));
+        if (!(worst > 0.25 * near_skin * near_skin)) return;
+      }
       // the old slot of each particle, by id (the slots are the same unless sorted, added or removed)
       old_of_.assign(n, none);
-      if (n_old == n && std::equal(near_ids_.begin(), near_ids_.end(), p.id.begin())) {
+      if (same_slots) {
         for (std::size_t i = 0; i < n; ++i) old_of_[i] = static_cast<std::uint32_t>(i);
       } else {
         by_id_.resize(n_old);
@@ -744,12 +749,14 @@ class Engine<Transfer<Ms...>> {
       if (movers == 0 && !moved_slots) return;  // valid as it is
       full = !s_.patch_near_list || 8 * movers > n;
       if (!full) {
+        half_reach_.assign(n, 0.5 * reach);
         patch_near_list(box, image, cell, near_skin, n_old, movers, moved_slots);
         near_ids_.assign(p.id.begin(), p.id.end());
         ++near_patches_;
         return;
       }
     }
+    half_reach_.assign(n, 0.5 * reach);
     ones_.assign(n, 1.0);  // frozen particles too: their near terms are kept
     grid_.build(box, p.x, cell);
     near_.list.build(box, no_walls_, p.x, half_reach_, ones_, p.id, grid_, near_skin, rows_, team(n));
