@@ -1332,14 +1332,13 @@ class Solver {
   /// contiguous ranges of batches; a particle with a pair in another thread's range is summed after
   /// they all finish. The sums' order is fixed either way.
   template <class R, bool Compact>
-  void force_passes(bool par) {
+  void force_passes(bool par, bool by_type) {
     constexpr std::size_t W = lanes::width<R>;
     constexpr std::size_t chunk = 2048 / W;  // batches: ~150 kB of pass-1 output
     const std::size_t np = lists_.pair_count(), nb = (np + W - 1) / W, n = p_.size();
     const std::size_t listed = std::min(n, lists_.offset.empty() ? 0 : lists_.offset.size() - 1);
     const auto& off = lists_.offset;
     static_assert(chunk * W == 2048, "touching(): its scratch holds one chunk");
-    const bool by_type = grouped_materials();
     auto range = [&](int t, int nt, std::size_t& b0, std::size_t& b1, std::size_t& j0, std::size_t& j1) {
       b0 = nb * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
       b1 = nb * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
@@ -1492,14 +1491,15 @@ class Solver {
     // Compact where most listed pairs are apart, and wherever the particles are of several
     // materials: in place, a batch spanning k material pairs runs the law k times (2 to 4 times
     // on the two-material slot of ch. 5); grouped, once.
+    const bool grouped = grouped_materials();
     const bool compact = static_cast<double>(stats_.contacts) < settings_.compact_below * static_cast<double>(lists_.pair_count()) ||
-                         (lane_law && settings_.simd && grouped_materials());
+                         (lane_law && settings_.simd && grouped);
     stats_ = {};
     pair_out_.resize(lists_.pair_count());
     const bool par = threaded();
     auto passes = [&]<class R>() {
-      if (compact) force_passes<R, true>(par);
-      else force_passes<R, false>(par);
+      if (compact) force_passes<R, true>(par, grouped);
+      else force_passes<R, false>(par, grouped);
     };
     if constexpr (lane_law) {
       if (settings_.simd) passes.template operator()<lanes::Lane>();
